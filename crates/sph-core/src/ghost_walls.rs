@@ -1,0 +1,280 @@
+//! Walls as ghost (mirror) particles for polylines of straight segments.
+//!
+//! A wall is a polyline with the fluid on its left-hand side. Each fluid
+//! particle within the image radius of a segment gets a mirror image across
+//! that segment. Every image is kept only if it lands in the part of the
+//! solid that belongs to its segment: its nearest point on the whole wall
+//! set lies inside that segment. This one rule handles both kinds of corner:
+//! - at a convex corner (the edge of a step) the solid wedge is split along
+//!   the bisector, so each solid point is covered exactly once, by the face
+//!   nearer to it;
+//! - at a concave corner (the foot of a step, the corners of a tank) the
+//!   wedge opposite the corner belongs to no segment, and is filled by point
+//!   reflections of the fluid through the corner (the composition of the two
+//!   mirrors), kept where the corner point is the nearest wall point.
+//! Ties (lattice points exactly on a bisector) go to the segment listed
+//! first, so nothing is counted twice. Corners are assumed to be right
+//! angles or flatter; sharper concave corners would need more images.
+
+use crate::images::{ImageMap, ImageSet};
+use crate::math::{cross, Mat2, Real, Vec2};
+
+/// Boundary condition of a wall for the velocity of its ghosts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Slip {
+    /// Zero velocity at the wall (ghost velocity = -v).
+    NoSlip,
+    /// Zero normal velocity, no shear (ghost velocity = mirror of v).
+    FreeSlip,
+}
+
+/// A wall: a polyline of at least two points [m], fluid on the left.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Wall {
+    /// Vertices in order; the fluid lies to the left when walking along.
+    pub points: Vec<Vec2>,
+    /// Velocity condition.
+    pub slip: Slip,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Segment {
+    start: Vec2,
+    dir: Vec2,
+    normal: Vec2,
+    len: Real,
+    no_slip: bool,
+}
+
+impl Segment {
+    /// Parameter along the segment and distance to the clamped foot point.
+    #[inline]
+    fn closest(&self, x: Vec2) -> (Real, Real) {
+        let t = self.dir.dot(&(x - self.start));
+        let tc = t.clamp(0.0, self.len);
+        let foot = self.start + self.dir * tc;
+        (t, (x - foot).norm())
+    }
+}
+
+#[derive(Debug, Clone, Copy)]
+struct ConcaveCorner {
+    point: Vec2,
+    map: ImageMap,
+}
+
+/// The walls of a scene, prepared for ghost generation.
+#[derive(Debug, Clone, Default)]
+pub struct GhostWalls {
+    segments: Vec<Segment>,
+    corners: Vec<ConcaveCorner>,
+}
+
+/// Where a point's nearest wall point lies.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Nearest {
+    Interior(usize),
+    Point(Vec2),
+}
+
+impl GhostWalls {
+    /// Prepare `walls`; zero-length segments are dropped.
+    pub fn new(walls: &[Wall]) -> Self {
+        let mut segments = Vec::new();
+        let mut corners = Vec::new();
+        for wall in walls {
+            let no_slip = wall.slip == Slip::NoSlip;
+            let first = segments.len();
+            for pair in wall.points.windows(2) {
+                let d = pair[1] - pair[0];
+                let len = d.norm();
+                if len <= 1e-12 {
+                    continue;
+                }
+                let dir = d / len;
+                segments.push(Segment {
+                    start: pair[0],
+                    dir,
+                    normal: Vec2::new(-dir.y, dir.x),
+                    len,
+                    no_slip,
+                });
+            }
+            for k in first + 1..segments.len() {
+                let (a, b) = (segments[k - 1], segments[k]);
+                // A left turn puts the fluid inside an angle below 180 degrees.
+                if cross(a.dir, b.dir) > 1e-12 {
+                    let point = b.start;
+                    let ma = ImageMap::mirror(point, a.normal, no_slip);
+                    let mb = ImageMap::mirror(point, b.normal, no_slip);
+                    let mut map = mb.after(&ma);
+                    if no_slip {
+                        map.velocity = -Mat2::identity();
+                    }
+                    corners.push(ConcaveCorner { point, map });
+                }
+            }
+        }
+        Self { segments, corners }
+    }
+
+    /// True when the scene has no wall.
+    pub fn is_empty(&self) -> bool {
+        self.segments.is_empty()
+    }
+
+    /// Signed distance [m] of `x` from the nearest wall segment, positive on
+    /// the fluid side (used to detect particles that crossed a wall).
+    pub fn signed_distance(&self, x: Vec2) -> Option<Real> {
+        let mut best: Option<(Real, Real)> = None;
+        for s in &self.segments {
+            let (_, dist) = s.closest(x);
+            if best.is_none_or(|(b, _)| dist < b - 1e-12) {
+                let side = s.normal.dot(&(x - s.start));
+                best = Some((dist, if side < 0.0 { -dist } else { dist }));
+            }
+        }
+        best.map(|(_, signed)| signed)
+    }
+
+    fn nearest(&self, x: Vec2) -> Nearest {
+        let mut best = Real::INFINITY;
+        let mut found = Nearest::Point(x);
+        for (k, s) in self.segments.iter().enumerate() {
+            let (t, dist) = s.closest(x);
+            if dist < best - 1e-10 {
+                best = dist;
+                found = if t > 0.0 && t < s.len {
+                    Nearest::Interior(k)
+                } else {
+                    Nearest::Point(s.start + s.dir * t.clamp(0.0, s.len))
+                };
+            }
+        }
+        found
+    }
+
+    /// Append to `images` the ghosts of one candidate particle at `x`, whose
+    /// own map from its real source is `base` (identity for a real particle).
+    pub fn add_ghosts(
+        &self,
+        source: u32,
+        base: &ImageMap,
+        x: Vec2,
+        radius: Real,
+        images: &mut ImageSet,
+    ) {
+        for (k, s) in self.segments.iter().enumerate() {
+            let side = s.normal.dot(&(x - s.start));
+            if !(0.0..radius).contains(&side) {
+                continue;
+            }
+            let (_, dist) = s.closest(x);
+            if dist >= radius {
+                continue;
+            }
+            let mirror = ImageMap::mirror(s.start, s.normal, s.no_slip);
+            let ghost = mirror.apply(x);
+            if self.nearest(ghost) == Nearest::Interior(k) {
+                images.push(source, mirror.after(base));
+            }
+        }
+        for c in &self.corners {
+            if (x - c.point).norm() >= radius {
+                continue;
+            }
+            let ghost = c.map.apply(x);
+            if let Nearest::Point(p) = self.nearest(ghost) {
+                if (p - c.point).norm() < 1e-10 {
+                    images.push(source, c.map.after(base));
+                }
+            }
+        }
+    }
+}
+
+/// Identity map: a real particle seen as its own image.
+pub fn identity_map() -> ImageMap {
+    ImageMap {
+        position: Mat2::identity(),
+        offset: Vec2::zeros(),
+        velocity: Mat2::identity(),
+        hydrostatic: false,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Upper bed at y = s up to x = 1, step face down to y = 0, lower bed.
+    fn step(s: Real) -> GhostWalls {
+        GhostWalls::new(&[Wall {
+            points: vec![
+                Vec2::new(-1.0, s),
+                Vec2::new(1.0, s),
+                Vec2::new(1.0, 0.0),
+                Vec2::new(3.0, 0.0),
+            ],
+            slip: Slip::NoSlip,
+        }])
+    }
+
+    /// Fluid on a lattice around the step; its ghosts must tile the solid
+    /// near the walls exactly once: every solid lattice site within range is
+    /// hit by one ghost, and no fluid site by any.
+    #[test]
+    fn step_ghosts_tile_the_solid_once() {
+        let dx = 0.01;
+        let s = 0.04;
+        let walls = step(s);
+        let radius = 0.03;
+        let mut fluid = Vec::new();
+        for i in -40..40 {
+            for j in -20..20 {
+                let x = Vec2::new(1.0 + (i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx);
+                let in_fluid = if x.x < 1.0 { x.y > s } else { x.y > 0.0 };
+                if in_fluid {
+                    fluid.push(x);
+                }
+            }
+        }
+        let mut images = ImageSet::default();
+        for (k, &x) in fluid.iter().enumerate() {
+            walls.add_ghosts(k as u32, &identity_map(), x, radius, &mut images);
+        }
+        let ghosts: Vec<Vec2> = images
+            .sources
+            .iter()
+            .zip(&images.maps)
+            .map(|(&s, m)| m.apply(fluid[s as usize]))
+            .collect();
+        let key = |x: Vec2| ((x.x / dx).floor() as i64, (x.y / dx).floor() as i64);
+        let mut counts = std::collections::HashMap::new();
+        for &g in &ghosts {
+            *counts.entry(key(g)).or_insert(0) += 1;
+            let in_fluid = if g.x < 1.0 { g.y > s } else { g.y > 0.0 };
+            assert!(!in_fluid, "ghost {g:?} inside the fluid");
+        }
+        assert!(counts.values().all(|&c| c == 1), "a solid site is covered twice");
+        // Every solid site within the radius of the wall is covered.
+        for i in -30..30 {
+            for j in -10..10 {
+                let x = Vec2::new(1.0 + (i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx);
+                let in_fluid = if x.x < 1.0 { x.y > s } else { x.y > 0.0 };
+                let d = walls.signed_distance(x).unwrap();
+                if !in_fluid && -d < radius - 1e-9 {
+                    assert_eq!(counts.get(&key(x)), Some(&1), "solid site {x:?} uncovered");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn signed_distance_sign() {
+        let walls = step(0.04);
+        assert!((walls.signed_distance(Vec2::new(0.5, 0.1)).unwrap() - 0.06).abs() < 1e-12);
+        assert!(walls.signed_distance(Vec2::new(0.5, 0.02)).unwrap() < 0.0);
+        assert!(walls.signed_distance(Vec2::new(1.5, 0.02)).unwrap() > 0.0);
+    }
+}

@@ -1,0 +1,159 @@
+//! Image particles: one mechanism for ghost walls and periodic boundaries.
+//!
+//! An image is a copy of a real source particle moved by an affine map
+//! (mirror across a wall, point reflection through a concave corner,
+//! translation by a period, or a composition of these). Its velocity is the
+//! source's through a linear map (no-slip: -v, free-slip: the mirror of v,
+//! periodic: v) and, for wall images, its pressure is the source's plus the
+//! hydrostatic difference rho0 g . (x_image - x_source), so that a fluid at
+//! rest next to a wall feels no spurious force.
+
+use rayon::prelude::*;
+
+use crate::eos::LinearEos;
+use crate::math::{Mat2, Vec2};
+use crate::particles::Particles;
+
+/// How an image is obtained from its source.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ImageMap {
+    /// Position map: x_image = position * x_source + offset.
+    pub position: Mat2,
+    /// Offset of the position map [m].
+    pub offset: Vec2,
+    /// Velocity map: v_image = velocity * v_source.
+    pub velocity: Mat2,
+    /// Whether the image pressure gets the hydrostatic correction (walls).
+    pub hydrostatic: bool,
+}
+
+impl ImageMap {
+    /// Translation by `shift` (periodic copy).
+    pub fn translation(shift: Vec2) -> Self {
+        Self {
+            position: Mat2::identity(),
+            offset: shift,
+            velocity: Mat2::identity(),
+            hydrostatic: false,
+        }
+    }
+
+    /// Mirror across the line through `point` with unit normal `normal`.
+    /// `no_slip` selects v -> -v, otherwise the normal component flips.
+    pub fn mirror(point: Vec2, normal: Vec2, no_slip: bool) -> Self {
+        let reflect = Mat2::identity() - 2.0 * normal * normal.transpose();
+        Self {
+            position: reflect,
+            offset: 2.0 * normal * normal.dot(&point),
+            velocity: if no_slip { -Mat2::identity() } else { reflect },
+            hydrostatic: true,
+        }
+    }
+
+    /// `self` applied after `first`.
+    pub fn after(&self, first: &ImageMap) -> Self {
+        Self {
+            position: self.position * first.position,
+            offset: self.position * first.offset + self.offset,
+            velocity: self.velocity * first.velocity,
+            hydrostatic: self.hydrostatic || first.hydrostatic,
+        }
+    }
+
+    /// Image of the position `x`.
+    #[inline]
+    pub fn apply(&self, x: Vec2) -> Vec2 {
+        self.position * x + self.offset
+    }
+}
+
+/// The images of the current neighbour-list epoch: for image `k`, particle
+/// `n_real + k` is `maps[k]` applied to real particle `sources[k]`.
+#[derive(Debug, Clone, Default)]
+pub struct ImageSet {
+    /// Source (real particle index) of each image.
+    pub sources: Vec<u32>,
+    /// Map of each image.
+    pub maps: Vec<ImageMap>,
+}
+
+impl ImageSet {
+    /// Number of images.
+    pub fn len(&self) -> usize {
+        self.sources.len()
+    }
+
+    /// True when there is no image.
+    pub fn is_empty(&self) -> bool {
+        self.sources.is_empty()
+    }
+
+    /// Remove all images.
+    pub fn clear(&mut self) {
+        self.sources.clear();
+        self.maps.clear();
+    }
+
+    /// Add an image of `source` through `map`.
+    pub fn push(&mut self, source: u32, map: ImageMap) {
+        self.sources.push(source);
+        self.maps.push(map);
+    }
+
+    /// Copy position, velocity, pressure, density and mass from the sources
+    /// into the image slots of `particles` (which must already exist).
+    pub fn update(&self, particles: &mut Particles, eos: &LinearEos, gravity: Vec2) {
+        let n_real = particles.n_real;
+        let (real_pos, image_pos) = particles.pos.split_at_mut(n_real);
+        let (real_vel, image_vel) = particles.vel.split_at_mut(n_real);
+        let (real_p, image_p) = particles.p.split_at_mut(n_real);
+        let (_, image_rho) = particles.rho.split_at_mut(n_real);
+        let (real_mass, image_mass) = particles.mass.split_at_mut(n_real);
+        let (real_id, image_id) = particles.id.split_at_mut(n_real);
+        image_pos
+            .par_iter_mut()
+            .zip(image_vel.par_iter_mut())
+            .zip(image_p.par_iter_mut())
+            .zip(image_rho.par_iter_mut())
+            .zip(image_mass.par_iter_mut())
+            .zip(image_id.par_iter_mut())
+            .zip(self.sources.par_iter().zip(self.maps.par_iter()))
+            .for_each(|((((((x, v), p), rho), m), id), (&s, map))| {
+                let s = s as usize;
+                let xs = real_pos[s];
+                *x = map.apply(xs);
+                *v = map.velocity * real_vel[s];
+                let dp = if map.hydrostatic {
+                    eos.rho0 * gravity.dot(&(*x - xs))
+                } else {
+                    0.0
+                };
+                *p = real_p[s] + dp;
+                *rho = eos.density(*p);
+                *m = real_mass[s];
+                *id = real_id[s];
+            });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mirror_across_bed_and_composition() {
+        let bed = ImageMap::mirror(Vec2::new(0.0, 0.1), Vec2::new(0.0, 1.0), true);
+        let x = Vec2::new(0.3, 0.13);
+        let xi = bed.apply(x);
+        assert!((xi - Vec2::new(0.3, 0.07)).norm() < 1e-15);
+        assert_eq!(bed.velocity * Vec2::new(1.0, 2.0), Vec2::new(-1.0, -2.0));
+        let wall = ImageMap::mirror(Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0), false);
+        assert_eq!(wall.velocity * Vec2::new(1.0, 2.0), Vec2::new(-1.0, 2.0));
+        // Double mirror through the corner (0, 0.1) is a point reflection.
+        let both = wall.after(&bed);
+        let xc = both.apply(x);
+        assert!((xc - Vec2::new(-0.3, 0.07)).norm() < 1e-15);
+        let shift = ImageMap::translation(Vec2::new(1.0, 0.0));
+        assert!((shift.after(&bed).apply(x) - Vec2::new(1.3, 0.07)).norm() < 1e-15);
+    }
+}

@@ -1,0 +1,65 @@
+//! # sph-core: weakly compressible SPH for free-surface channel flows
+//!
+//! The method of De Padova, Mossa & Sibilla (2017), "SPH Modelling of
+//! Hydraulic Jump Oscillations at an Abrupt Drop" (Water 9, 790), one module
+//! per term: Wendland C2 kernel, linear equation of state, continuity with
+//! renormalised kernel gradients, symmetric pressure gradient, laminar (and
+//! turbulent) stresses, the two-stage XSPH predictor-corrector, pressure
+//! smoothing of the non-hydrostatic pressure, ghost-particle walls and
+//! periodic boundaries. The crate does no I/O: a [`Scene`] goes in, a
+//! [`Simulation`] advances it, and the caller reads the particle arrays.
+//!
+//! ```
+//! use sph_core::{LinearEos, ParticleInit, Periodic, Scene, Simulation, Vec2};
+//!
+//! // A periodic box of still water without gravity stays still.
+//! let dx = 0.1;
+//! let mut scene = Scene::with_defaults(dx, LinearEos { rho0: 1000.0, c0: 10.0, p0: 0.0 });
+//! scene.gravity = Vec2::zeros();
+//! scene.periodic = Periodic { x: Some((0.0, 1.0)), y: Some((0.0, 1.0)) };
+//! for i in 0..10 {
+//!     for j in 0..10 {
+//!         let pos = Vec2::new((i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx);
+//!         scene.particles.push(ParticleInit { pos, vel: Vec2::zeros(), rho: 1000.0, mass: 1000.0 * dx * dx });
+//!     }
+//! }
+//! let mut sim = Simulation::new(scene).unwrap();
+//! sim.advance_to(0.05).unwrap();
+//! assert!(sim.kinetic_energy() < 1e-12);
+//! ```
+
+mod continuity;
+mod eos;
+mod error;
+mod ghost_walls;
+mod images;
+mod kernel;
+mod math;
+mod momentum;
+mod neighbours;
+mod particles;
+mod periodic;
+mod pressure_smoothing;
+mod rates;
+mod renormalise;
+mod scene;
+mod solver;
+mod timestep;
+mod vorticity;
+mod xsph;
+
+pub use eos::LinearEos;
+pub use error::SphError;
+pub use ghost_walls::{GhostWalls, Slip, Wall};
+pub use images::{ImageMap, ImageSet};
+pub use kernel::WendlandC2;
+pub use math::{Mat2, Real, Vec2};
+pub use neighbours::{CellGrid, NeighbourList};
+pub use particles::{ParticleInit, Particles};
+pub use periodic::Periodic;
+pub use pressure_smoothing::PressureSmoothing;
+pub use rates::RateMaxima;
+pub use renormalise::{correction_from_moment, moment_matrix, MIN_EIGENVALUE};
+pub use scene::Scene;
+pub use solver::{Simulation, StepStats};
+pub use timestep::TimeStepControl;

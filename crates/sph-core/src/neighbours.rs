@@ -1,0 +1,240 @@
+//! Neighbour search: a uniform cell grid and fixed-stride Verlet lists.
+//!
+//! The grid has cells of the list radius (support 2h plus a skin). Real
+//! particles are reordered by cell (counting sort, stable, so the order is
+//! deterministic) so that neighbours sit close in memory. Each real particle
+//! then gathers the indices of all particles (images included) within the
+//! list radius from its 3x3 block of cells. The list stays valid until some
+//! particle may have moved half the skin; the solver tracks that bound.
+
+use rayon::prelude::*;
+
+use crate::math::{Real, Vec2};
+
+/// Uniform grid over a bounding box with cells of side `cell` [m].
+#[derive(Debug, Clone, Default)]
+pub struct CellGrid {
+    origin: Vec2,
+    cell: Real,
+    nx: usize,
+    ny: usize,
+    /// `cell_start[c]..cell_start[c + 1]` indexes `entries` for cell `c`.
+    cell_start: Vec<u32>,
+    /// Particle indices grouped by cell, ascending within a cell.
+    entries: Vec<u32>,
+    keys: Vec<u32>,
+    cursor: Vec<u32>,
+}
+
+/// Largest grid the search accepts (a particle far outside the domain would
+/// otherwise make the grid explode; the solver reports it instead).
+pub const MAX_CELLS: usize = 64 << 20;
+
+impl CellGrid {
+    /// Cell side [m].
+    pub fn cell(&self) -> Real {
+        self.cell
+    }
+
+    /// Build the grid over `pos`. Returns the number of cells, or `None` if
+    /// the bounding box is too large for [`MAX_CELLS`] or not finite.
+    pub fn build(&mut self, pos: &[Vec2], cell: Real) -> Option<usize> {
+        let (lo, hi) = bounding_box(pos)?;
+        self.origin = lo - Vec2::new(cell, cell) * 0.5;
+        self.cell = cell;
+        let span = hi - self.origin;
+        let nx = (span.x / cell).floor() as usize + 2;
+        let ny = (span.y / cell).floor() as usize + 2;
+        if nx.checked_mul(ny).is_none_or(|n| n > MAX_CELLS) {
+            return None;
+        }
+        self.nx = nx;
+        self.ny = ny;
+        let ncell = nx * ny;
+        let mut keys = std::mem::take(&mut self.keys);
+        keys.clear();
+        keys.extend(pos.iter().map(|&x| self.key_unchecked(x) as u32));
+        self.keys = keys;
+        self.cell_start.clear();
+        self.cell_start.resize(ncell + 1, 0);
+        for &k in &self.keys {
+            self.cell_start[k as usize + 1] += 1;
+        }
+        for c in 0..ncell {
+            self.cell_start[c + 1] += self.cell_start[c];
+        }
+        self.entries.clear();
+        self.entries.resize(pos.len(), 0);
+        self.cursor.clear();
+        self.cursor.extend_from_slice(&self.cell_start);
+        for (i, &k) in self.keys.iter().enumerate() {
+            let slot = &mut self.cursor[k as usize];
+            self.entries[*slot as usize] = i as u32;
+            *slot += 1;
+        }
+        Some(ncell)
+    }
+
+    #[inline]
+    fn key_unchecked(&self, x: Vec2) -> usize {
+        let ix = ((x.x - self.origin.x) / self.cell) as usize;
+        let iy = ((x.y - self.origin.y) / self.cell) as usize;
+        iy.min(self.ny - 1) * self.nx + ix.min(self.nx - 1)
+    }
+
+    /// Cell key of every particle of the last build.
+    pub fn keys(&self) -> &[u32] {
+        &self.keys
+    }
+
+    /// Particle indices of the grid, grouped by cell.
+    pub fn entries(&self) -> &[u32] {
+        &self.entries
+    }
+
+    /// Visit every particle index in the 3x3 cells around `x`.
+    #[inline]
+    pub fn for_each_near(&self, x: Vec2, mut f: impl FnMut(u32)) {
+        let ix = ((x.x - self.origin.x) / self.cell) as isize;
+        let iy = ((x.y - self.origin.y) / self.cell) as isize;
+        for cy in (iy - 1).max(0)..=(iy + 1).min(self.ny as isize - 1) {
+            let row = cy as usize * self.nx;
+            let x0 = (ix - 1).max(0) as usize;
+            let x1 = (ix + 1).min(self.nx as isize - 1) as usize;
+            let a = self.cell_start[row + x0] as usize;
+            let b = self.cell_start[row + x1 + 1] as usize;
+            for &j in &self.entries[a..b] {
+                f(j);
+            }
+        }
+    }
+}
+
+fn bounding_box(pos: &[Vec2]) -> Option<(Vec2, Vec2)> {
+    let mut lo = Vec2::new(Real::INFINITY, Real::INFINITY);
+    let mut hi = -lo;
+    for x in pos {
+        lo = lo.inf(x);
+        hi = hi.sup(x);
+    }
+    (lo.iter().chain(hi.iter()).all(|v| v.is_finite())).then_some((lo, hi))
+}
+
+/// Verlet neighbour lists of the first `n` particles, fixed stride.
+#[derive(Debug, Clone, Default)]
+pub struct NeighbourList {
+    stride: usize,
+    counts: Vec<u32>,
+    list: Vec<u32>,
+}
+
+impl NeighbourList {
+    /// Neighbours of particle `i` (never `i` itself).
+    #[inline]
+    pub fn of(&self, i: usize) -> &[u32] {
+        let a = i * self.stride;
+        &self.list[a..a + self.counts[i] as usize]
+    }
+
+    /// Number of particles with a list.
+    pub fn len(&self) -> usize {
+        self.counts.len()
+    }
+
+    /// True when no particle has a list.
+    pub fn is_empty(&self) -> bool {
+        self.counts.is_empty()
+    }
+
+    /// Total number of stored pairs (each pair counted from both sides).
+    pub fn pairs(&self) -> usize {
+        self.counts.iter().map(|&c| c as usize).sum()
+    }
+
+    /// Bytes held by the lists.
+    pub fn bytes(&self) -> usize {
+        (self.list.capacity() + self.counts.capacity()) * 4
+    }
+
+    /// Rebuild the lists of particles `0..n` against all of `pos`, radius
+    /// `radius` [m], using `grid` built over `pos` with cells >= radius.
+    pub fn build(&mut self, grid: &CellGrid, pos: &[Vec2], n: usize, radius: Real, hint: usize) {
+        debug_assert!(grid.cell() >= radius);
+        let r_sq = radius * radius;
+        if self.stride == 0 {
+            self.stride = hint.max(8);
+        }
+        loop {
+            let stride = self.stride;
+            self.counts.clear();
+            self.counts.resize(n, 0);
+            self.list.clear();
+            self.list.resize(n * stride, 0);
+            let overflow = self
+                .list
+                .par_chunks_mut(stride)
+                .zip(self.counts.par_iter_mut())
+                .enumerate()
+                .map(|(i, (slots, count))| {
+                    let xi = pos[i];
+                    let mut c = 0usize;
+                    let mut over = 0usize;
+                    grid.for_each_near(xi, |j| {
+                        let d = xi - pos[j as usize];
+                        if j as usize != i && d.norm_squared() < r_sq {
+                            if c < stride {
+                                slots[c] = j;
+                                c += 1;
+                            } else {
+                                over += 1;
+                            }
+                        }
+                    });
+                    *count = c as u32;
+                    c + over
+                })
+                .max()
+                .unwrap_or(0);
+            if overflow <= stride {
+                return;
+            }
+            self.stride = overflow + overflow / 4 + 4;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// The grid search returns exactly the brute-force neighbour set.
+        #[test]
+        fn equals_brute_force(pts in proptest::collection::vec((0.0f64..1.0, -0.5f64..0.3), 1..300),
+                              radius in 0.02f64..0.3) {
+            let pos: Vec<Vec2> = pts.iter().map(|&(x, y)| Vec2::new(x, y)).collect();
+            let mut grid = CellGrid::default();
+            grid.build(&pos, radius).unwrap();
+            let mut nl = NeighbourList::default();
+            let n = pos.len() / 2 + 1;
+            nl.build(&grid, &pos, n, radius, 4);
+            for i in 0..n {
+                let mut got: Vec<u32> = nl.of(i).to_vec();
+                got.sort_unstable();
+                let want: Vec<u32> = (0..pos.len() as u32)
+                    .filter(|&j| j as usize != i && (pos[i] - pos[j as usize]).norm_squared() < radius * radius)
+                    .collect();
+                prop_assert_eq!(got, want);
+            }
+        }
+    }
+
+    #[test]
+    fn refuses_runaway_bounding_box() {
+        let pos = vec![Vec2::new(0.0, 0.0), Vec2::new(1e9, 1e9)];
+        assert!(CellGrid::default().build(&pos, 0.01).is_none());
+        let pos = vec![Vec2::new(0.0, Real::NAN)];
+        assert!(CellGrid::default().build(&pos, 0.01).is_none());
+    }
+}

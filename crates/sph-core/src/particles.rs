@@ -1,0 +1,122 @@
+//! Particle storage as structure-of-arrays.
+//!
+//! Indices `0..n_real` are real particles (fluid, owned by the integrator);
+//! indices `n_real..len()` are images (wall ghosts and periodic copies) whose
+//! state is copied from a real source particle through an [`ImageMap`].
+//!
+//! [`ImageMap`]: crate::images::ImageMap
+
+use crate::math::{Real, Vec2};
+
+/// One particle, as the scene builder hands it to the solver.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ParticleInit {
+    /// Position [m].
+    pub pos: Vec2,
+    /// Velocity [m/s].
+    pub vel: Vec2,
+    /// Density [kg/m^3].
+    pub rho: Real,
+    /// Mass per unit width [kg/m].
+    pub mass: Real,
+}
+
+/// Structure-of-arrays particle state. Every Vec has length `len()`.
+#[derive(Debug, Clone, Default)]
+pub struct Particles {
+    /// Position [m].
+    pub pos: Vec<Vec2>,
+    /// Velocity [m/s].
+    pub vel: Vec<Vec2>,
+    /// Density [kg/m^3].
+    pub rho: Vec<Real>,
+    /// Pressure [Pa].
+    pub p: Vec<Real>,
+    /// Mass per unit width [kg/m].
+    pub mass: Vec<Real>,
+    /// Stable identifier of a real particle; an image carries its source's id.
+    pub id: Vec<u32>,
+    /// Number of real particles (the leading block).
+    pub n_real: usize,
+}
+
+impl Particles {
+    /// Total count, images included.
+    pub fn len(&self) -> usize {
+        self.pos.len()
+    }
+
+    /// True when there is no particle at all.
+    pub fn is_empty(&self) -> bool {
+        self.pos.is_empty()
+    }
+
+    /// Number of images (ghosts and periodic copies).
+    pub fn n_images(&self) -> usize {
+        self.len() - self.n_real
+    }
+
+    /// Append a real particle; only valid while there are no images.
+    pub fn push_real(&mut self, init: ParticleInit, id: u32, p: Real) {
+        debug_assert_eq!(self.n_real, self.len(), "images must be dropped first");
+        self.pos.push(init.pos);
+        self.vel.push(init.vel);
+        self.rho.push(init.rho);
+        self.p.push(p);
+        self.mass.push(init.mass);
+        self.id.push(id);
+        self.n_real += 1;
+    }
+
+    /// Drop all images, keeping the real particles.
+    pub fn truncate_images(&mut self) {
+        let n = self.n_real;
+        self.pos.truncate(n);
+        self.vel.truncate(n);
+        self.rho.truncate(n);
+        self.p.truncate(n);
+        self.mass.truncate(n);
+        self.id.truncate(n);
+    }
+
+    /// Grow the arrays by `count` image slots (values filled later).
+    pub fn push_image_slots(&mut self, count: usize) {
+        let n = self.len() + count;
+        self.pos.resize(n, Vec2::zeros());
+        self.vel.resize(n, Vec2::zeros());
+        self.rho.resize(n, 0.0);
+        self.p.resize(n, 0.0);
+        self.mass.resize(n, 0.0);
+        self.id.resize(n, u32::MAX);
+    }
+
+    /// Reorder the real particles by `order` (new index k takes old index
+    /// `order[k]`), using `scratch` buffers to avoid allocation.
+    pub fn permute_real(&mut self, order: &[u32], scratch: &mut PermuteScratch) {
+        debug_assert_eq!(order.len(), self.n_real);
+        permute(&mut self.pos, order, &mut scratch.vec2);
+        permute(&mut self.vel, order, &mut scratch.vec2);
+        permute(&mut self.rho, order, &mut scratch.real);
+        permute(&mut self.p, order, &mut scratch.real);
+        permute(&mut self.mass, order, &mut scratch.real);
+        permute(&mut self.id, order, &mut scratch.index);
+    }
+}
+
+/// Reusable buffers for [`Particles::permute_real`].
+#[derive(Debug, Clone, Default)]
+pub struct PermuteScratch {
+    /// Scratch for vector fields.
+    pub vec2: Vec<Vec2>,
+    /// Scratch for scalar fields.
+    pub real: Vec<Real>,
+    /// Scratch for index fields.
+    pub index: Vec<u32>,
+}
+
+/// Apply `order` to the first `order.len()` entries of `data`.
+pub fn permute<T: Copy>(data: &mut [T], order: &[u32], scratch: &mut Vec<T>) {
+    scratch.clear();
+    scratch.extend(order.iter().map(|&k| data[k as usize]));
+    data[..order.len()].copy_from_slice(scratch);
+}

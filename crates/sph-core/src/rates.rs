@@ -1,0 +1,153 @@
+//! The fused interaction pass of one stage: pressure and viscous
+//! accelerations, density rate, and the Shepard-averaged velocity for XSPH.
+//!
+//! The pair loop is monomorphised over the terms a scene uses (laminar
+//! viscosity, artificial viscosity, renormalised continuity), so a term that
+//! is off is not even a branch in the loop.
+
+use rayon::prelude::*;
+
+use crate::continuity::density_rate;
+use crate::kernel::WendlandC2;
+use crate::math::{Mat2, Real, Vec2};
+use crate::momentum::{artificial_viscous_acceleration, laminar_viscous_acceleration, pressure_acceleration};
+use crate::neighbours::NeighbourList;
+use crate::xsph::ShepardSum;
+
+/// Read-only inputs of a pass.
+pub struct PassInput<'a> {
+    /// Positions of all particles, images included [m].
+    pub pos: &'a [Vec2],
+    /// Velocities [m/s].
+    pub vel: &'a [Vec2],
+    /// Densities [kg/m^3].
+    pub rho: &'a [Real],
+    /// Pressures [Pa].
+    pub p: &'a [Real],
+    /// Masses [kg/m].
+    pub mass: &'a [Real],
+    /// Neighbour lists of the real particles.
+    pub nl: &'a NeighbourList,
+    /// Kernel.
+    pub kernel: &'a WendlandC2,
+    /// Gradient corrections L_i of the real particles (empty if not used).
+    pub correction: &'a [Mat2],
+}
+
+/// Constant coefficients of the rate terms.
+#[derive(Debug, Clone, Copy)]
+pub struct RateTerms {
+    /// Body force [m/s^2].
+    pub gravity: Vec2,
+    /// Laminar kinematic viscosity [m^2/s] (0: term off).
+    pub viscosity: Real,
+    /// alpha c0 h of the artificial viscosity [m^2/s] (0: term off).
+    pub alpha_c0_h: Real,
+    /// Use L_i gradW in the continuity equation.
+    pub renormalise: bool,
+}
+
+/// Outputs of a pass, one entry per real particle.
+pub struct PassOutput<'a> {
+    /// Dv/Dt [m/s^2].
+    pub acc: &'a mut [Vec2],
+    /// Drho/Dt [kg/m^3/s].
+    pub drho: &'a mut [Real],
+    /// Shepard average of the velocity around i [m/s].
+    pub smoothed_vel: &'a mut [Vec2],
+}
+
+/// Maxima over the real particles, for the time step and blow-up checks.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct RateMaxima {
+    /// Largest |v| [m/s].
+    pub speed: Real,
+    /// Largest |Dv/Dt| [m/s^2].
+    pub acc: Real,
+}
+
+impl RateMaxima {
+    fn merge(self, o: Self) -> Self {
+        // NaN-propagating max, so a non-finite state is never hidden.
+        let m = |a: Real, b: Real| if a.is_nan() || b.is_nan() { Real::NAN } else { a.max(b) };
+        Self { speed: m(self.speed, o.speed), acc: m(self.acc, o.acc) }
+    }
+}
+
+/// Run the pass for every real particle.
+pub fn compute_rates(input: &PassInput, terms: &RateTerms, out: PassOutput) -> RateMaxima {
+    match (terms.viscosity > 0.0, terms.alpha_c0_h > 0.0, terms.renormalise) {
+        (false, false, false) => run::<false, false, false>(input, terms, out),
+        (false, false, true) => run::<false, false, true>(input, terms, out),
+        (false, true, false) => run::<false, true, false>(input, terms, out),
+        (false, true, true) => run::<false, true, true>(input, terms, out),
+        (true, false, false) => run::<true, false, false>(input, terms, out),
+        (true, false, true) => run::<true, false, true>(input, terms, out),
+        (true, true, false) => run::<true, true, false>(input, terms, out),
+        (true, true, true) => run::<true, true, true>(input, terms, out),
+    }
+}
+
+fn run<const VISC: bool, const AV: bool, const RENORM: bool>(
+    input: &PassInput,
+    terms: &RateTerms,
+    out: PassOutput,
+) -> RateMaxima {
+    let k = input.kernel;
+    let w0 = k.value(0.0);
+    let eta_sq = 0.01 * k.h() * k.h();
+    let supp_sq = k.support_sq();
+    out.acc
+        .par_iter_mut()
+        .zip(out.drho.par_iter_mut())
+        .zip(out.smoothed_vel.par_iter_mut())
+        .enumerate()
+        .map(|(i, ((acc_out, drho_out), sm_out))| {
+            let xi = input.pos[i];
+            let vi = input.vel[i];
+            let rho_i = input.rho[i];
+            let pr_i = input.p[i] / (rho_i * rho_i);
+            let li = if RENORM { input.correction[i] } else { Mat2::identity() };
+            let mut acc = terms.gravity;
+            let mut drho = 0.0;
+            let mut shepard = ShepardSum::with_self(input.mass[i] / rho_i, w0, vi);
+            for &j in input.nl.of(i) {
+                let j = j as usize;
+                let rij = xi - input.pos[j];
+                let r_sq = rij.norm_squared();
+                if r_sq >= supp_sq {
+                    continue;
+                }
+                let (w, f) = k.value_and_gradient_factor(r_sq);
+                let grad = rij * f;
+                let mj = input.mass[j];
+                let rho_j = input.rho[j];
+                let vj = input.vel[j];
+                let vij = vi - vj;
+                acc += pressure_acceleration(mj, pr_i, input.p[j] / (rho_j * rho_j), grad);
+                if VISC {
+                    acc += laminar_viscous_acceleration(mj, terms.viscosity, rho_i, rho_j, r_sq, f, eta_sq, vij);
+                }
+                if AV {
+                    acc += artificial_viscous_acceleration(
+                        mj,
+                        terms.alpha_c0_h,
+                        rho_i,
+                        rho_j,
+                        vij,
+                        rij,
+                        r_sq,
+                        eta_sq,
+                        grad,
+                    );
+                }
+                drho += density_rate(mj, vij, if RENORM { li * grad } else { grad });
+                shepard.add(mj / rho_j, w, vj);
+            }
+            *acc_out = acc;
+            *drho_out = drho;
+            *sm_out = shepard.average();
+            RateMaxima { speed: vi.norm(), acc: acc.norm() }
+        })
+        .reduce(RateMaxima::default, RateMaxima::merge)
+}

@@ -1,0 +1,113 @@
+//! A scene: everything the solver needs, already in SI units and checked
+//! for consistency. Building the scene decides which terms and boundaries
+//! exist; what a scene leaves out costs nothing in the step loop.
+
+use crate::eos::LinearEos;
+use crate::error::SphError;
+use crate::ghost_walls::Wall;
+use crate::math::{Real, Vec2};
+use crate::particles::ParticleInit;
+use crate::periodic::Periodic;
+use crate::pressure_smoothing::PressureSmoothing;
+use crate::timestep::TimeStepControl;
+
+/// A complete description of one simulation.
+#[derive(Debug, Clone)]
+pub struct Scene {
+    /// Initial particle spacing Sigma [m].
+    pub spacing: Real,
+    /// Smoothing length h [m] (support radius 2h).
+    pub h: Real,
+    /// Equation of state (rho0, c0, p0).
+    pub eos: LinearEos,
+    /// Body force [m/s^2] (zero vector: no gravity).
+    pub gravity: Vec2,
+    /// Laminar kinematic viscosity nu [m^2/s] (0: no viscous term).
+    pub viscosity: Real,
+    /// Monaghan artificial viscosity alpha [-] (0: off; the paper uses none).
+    pub artificial_viscosity: Real,
+    /// XSPH coefficient phi_v [-] (paper Eq. 2; 0: particles move with v).
+    pub xsph: Real,
+    /// Renormalised kernel gradient in the continuity equation.
+    pub renormalise: bool,
+    /// Pressure smoothing (None: off).
+    pub pressure_smoothing: Option<PressureSmoothing>,
+    /// Time-step limits.
+    pub time_step: TimeStepControl,
+    /// Walls (ghost particles); empty: none.
+    pub walls: Vec<Wall>,
+    /// Periodic directions.
+    pub periodic: Periodic,
+    /// Domain box [m]: a particle outside it is a blow-up.
+    pub bounds: (Vec2, Vec2),
+    /// Largest accepted |rho/rho0 - 1| before the run is stopped.
+    pub density_band: Real,
+    /// Neighbour-list skin as a fraction of the support radius.
+    pub skin: Real,
+    /// Initial particles.
+    pub particles: Vec<ParticleInit>,
+}
+
+impl Scene {
+    /// A scene with the paper's defaults (h = 1.5 Sigma, phi_v = 0.01,
+    /// renormalisation on, smoothing on) and no particles or walls yet.
+    pub fn with_defaults(spacing: Real, eos: LinearEos) -> Self {
+        Self {
+            spacing,
+            h: 1.5 * spacing,
+            eos,
+            gravity: Vec2::new(0.0, -9.81),
+            viscosity: 1e-6,
+            artificial_viscosity: 0.0,
+            xsph: 0.01,
+            renormalise: true,
+            pressure_smoothing: Some(PressureSmoothing::default()),
+            time_step: TimeStepControl::default(),
+            walls: Vec::new(),
+            periodic: Periodic::default(),
+            bounds: (Vec2::new(-1e3, -1e3), Vec2::new(1e3, 1e3)),
+            density_band: 0.3,
+            skin: 0.1,
+            particles: Vec::new(),
+        }
+    }
+
+    /// Check the scene for values the solver cannot work with.
+    pub fn validate(&self) -> Result<(), SphError> {
+        let bad = |m: String| Err(SphError::InvalidScene(m));
+        if !(self.spacing > 0.0 && self.spacing.is_finite()) {
+            return bad(format!("spacing {} must be positive", self.spacing));
+        }
+        if !(self.h > 0.0 && self.h.is_finite()) {
+            return bad(format!("smoothing length {} must be positive", self.h));
+        }
+        if !(self.eos.c0 > 0.0 && self.eos.rho0 > 0.0) {
+            return bad("speed of sound and reference density must be positive".into());
+        }
+        if self.viscosity < 0.0 || self.artificial_viscosity < 0.0 {
+            return bad("viscosities must not be negative".into());
+        }
+        if !(0.0..=1.0).contains(&self.xsph) {
+            return bad(format!("XSPH coefficient {} must lie in [0, 1]", self.xsph));
+        }
+        if !(self.skin > 0.0 && self.skin < 1.0) {
+            return bad(format!("neighbour skin {} must lie in (0, 1)", self.skin));
+        }
+        if self.particles.is_empty() {
+            return bad("the scene has no fluid particles".into());
+        }
+        for (axis, range) in [("x", self.periodic.x), ("y", self.periodic.y)] {
+            if let Some((lo, hi)) = range {
+                if hi - lo < 4.0 * self.h {
+                    return bad(format!("periodic {axis} extent {} is shorter than two supports", hi - lo));
+                }
+            }
+        }
+        for w in &self.walls {
+            if w.points.len() < 2 {
+                return bad("a wall needs at least two points".into());
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,464 @@
+//! The simulation: state, neighbour epochs and the two-stage XSPH
+//! predictor-corrector of the paper (Monaghan 1989), second order in time.
+//!
+//! One step of size dt, from (x, v, rho)^n:
+//! 1. rates a^n, (Drho/Dt)^n and the Shepard velocity <v>^n at t^n;
+//! 2. predictor: v* = v^n + dt/2 a^n, rho* = rho^n + dt/2 Drho^n,
+//!    x* = x^n + dt/2 [phi <v>^n + (1 - phi) v^n];
+//! 3. rates at the half step (x*, v*, rho*);
+//! 4. corrector: v^{n+1} = v^n + dt a*, rho^{n+1} = rho^n + dt Drho*,
+//!    x^{n+1} = x^n + dt [phi <v>* + (1 - phi) (v^n + v^{n+1})/2]
+//!    (paper Eq. 2 with the mid-step velocity, which keeps second order);
+//! 5. pressure smoothing, if the scene has it.
+//! Pressure follows density through the equation of state at every stage.
+
+use rayon::prelude::*;
+
+use crate::error::SphError;
+use crate::ghost_walls::{identity_map, GhostWalls};
+use crate::images::ImageSet;
+use crate::kernel::WendlandC2;
+use crate::math::{Mat2, Real, Vec2};
+use crate::neighbours::{CellGrid, NeighbourList};
+use crate::particles::{Particles, PermuteScratch};
+use crate::pressure_smoothing::{blend, smoothed_pressure};
+use crate::rates::{compute_rates, PassInput, PassOutput, RateMaxima, RateTerms};
+use crate::renormalise::correction_matrices;
+use crate::scene::Scene;
+use crate::vorticity::vorticity;
+use crate::xsph::transport_velocity;
+
+/// Running statistics of the time step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepStats {
+    /// Steps taken.
+    pub steps: u64,
+    /// Smallest step [s].
+    pub dt_min: Real,
+    /// Largest step [s].
+    pub dt_max: Real,
+    /// Neighbour-list rebuilds.
+    pub rebuilds: u64,
+}
+
+/// A running simulation.
+pub struct Simulation {
+    scene: Scene,
+    kernel: WendlandC2,
+    walls: GhostWalls,
+    terms: RateTerms,
+    particles: Particles,
+    images: ImageSet,
+    grid: CellGrid,
+    nl: NeighbourList,
+    permute: PermuteScratch,
+    order: Vec<u32>,
+    list_radius: Real,
+    moved_since_rebuild: Real,
+    // Per-step scratch, one entry per real particle.
+    pos0: Vec<Vec2>,
+    vel0: Vec<Vec2>,
+    rho0: Vec<Real>,
+    acc: Vec<Vec2>,
+    drho: Vec<Real>,
+    smoothed_vel: Vec<Vec2>,
+    correction: Vec<Mat2>,
+    scratch: Vec<Real>,
+    maxima: RateMaxima,
+    time: Real,
+    stats: StepStats,
+}
+
+impl Simulation {
+    /// Set up the scene: particles, images, neighbour lists and the rates
+    /// at t = 0 (which fix the first time step).
+    pub fn new(scene: Scene) -> Result<Self, SphError> {
+        scene.validate()?;
+        let kernel = WendlandC2::new(scene.h);
+        let walls = GhostWalls::new(&scene.walls);
+        let terms = RateTerms {
+            gravity: scene.gravity,
+            viscosity: scene.viscosity,
+            alpha_c0_h: scene.artificial_viscosity * scene.eos.c0 * scene.h,
+            renormalise: scene.renormalise,
+        };
+        let mut particles = Particles::default();
+        for (k, init) in scene.particles.iter().enumerate() {
+            particles.push_real(*init, k as u32, scene.eos.pressure(init.rho));
+        }
+        let list_radius = kernel.support() * (1.0 + scene.skin);
+        let mut sim = Self {
+            kernel,
+            walls,
+            terms,
+            particles,
+            images: ImageSet::default(),
+            grid: CellGrid::default(),
+            nl: NeighbourList::default(),
+            permute: PermuteScratch::default(),
+            order: Vec::new(),
+            list_radius,
+            moved_since_rebuild: 0.0,
+            pos0: Vec::new(),
+            vel0: Vec::new(),
+            rho0: Vec::new(),
+            acc: Vec::new(),
+            drho: Vec::new(),
+            smoothed_vel: Vec::new(),
+            correction: Vec::new(),
+            scratch: Vec::new(),
+            maxima: RateMaxima::default(),
+            time: 0.0,
+            stats: StepStats { steps: 0, dt_min: Real::INFINITY, dt_max: 0.0, rebuilds: 0 },
+            scene,
+        };
+        sim.rebuild()?;
+        sim.rates()?;
+        Ok(sim)
+    }
+
+    /// The scene as built.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// Simulated time [s].
+    pub fn time(&self) -> Real {
+        self.time
+    }
+
+    /// Step statistics.
+    pub fn stats(&self) -> StepStats {
+        self.stats
+    }
+
+    /// The particle arrays; only `0..n_real` are fluid.
+    pub fn particles(&self) -> &Particles {
+        &self.particles
+    }
+
+    /// Number of fluid particles.
+    pub fn n_fluid(&self) -> usize {
+        self.particles.n_real
+    }
+
+    /// Number of image particles (ghosts, periodic copies) of this epoch.
+    pub fn n_images(&self) -> usize {
+        self.images.len()
+    }
+
+    /// Largest speed and acceleration at the last rate evaluation.
+    pub fn maxima(&self) -> RateMaxima {
+        self.maxima
+    }
+
+    /// The kernel.
+    pub fn kernel(&self) -> &WendlandC2 {
+        &self.kernel
+    }
+
+    /// Largest stable step [s] for the current state.
+    pub fn stable_dt(&self) -> Real {
+        self.scene.time_step.stable_dt(
+            self.scene.h,
+            self.scene.eos.c0,
+            self.scene.viscosity,
+            self.maxima.speed,
+            self.maxima.acc,
+        )
+    }
+
+    /// Advance exactly to `t_target` [s] with stable steps of equal size
+    /// (so frames fall on exact output times). Returns the steps taken.
+    pub fn advance_to(&mut self, t_target: Real) -> Result<u64, SphError> {
+        let mut taken = 0;
+        loop {
+            let remaining = t_target - self.time;
+            let dt_stable = self.stable_dt();
+            if remaining <= 1e-6 * dt_stable {
+                self.time = self.time.max(t_target);
+                return Ok(taken);
+            }
+            let dt_acoustic = self.scene.time_step.cfl * self.scene.h / self.scene.eos.c0;
+            if !(dt_stable >= 1e-3 * dt_acoustic) {
+                return Err(SphError::TimeStepCollapse { dt: dt_stable, time: self.time, step: self.stats.steps });
+            }
+            let dt = if remaining <= dt_stable {
+                remaining
+            } else if remaining < 2.0 * dt_stable {
+                0.5 * remaining
+            } else {
+                dt_stable
+            };
+            self.step(dt)?;
+            taken += 1;
+        }
+    }
+
+    /// Take one step of size `dt` [s].
+    pub fn step(&mut self, dt: Real) -> Result<(), SphError> {
+        let n = self.particles.n_real;
+        let eos = self.scene.eos;
+        let phi = self.scene.xsph;
+        self.pos0.clear();
+        self.pos0.extend_from_slice(&self.particles.pos[..n]);
+        self.vel0.clear();
+        self.vel0.extend_from_slice(&self.particles.vel[..n]);
+        self.rho0.clear();
+        self.rho0.extend_from_slice(&self.particles.rho[..n]);
+
+        // Predictor with the rates at t^n (already computed).
+        let half = 0.5 * dt;
+        {
+            let p = &mut self.particles;
+            let (pos, vel, rho, pr) = (&mut p.pos[..n], &mut p.vel[..n], &mut p.rho[..n], &mut p.p[..n]);
+            pos.par_iter_mut()
+                .zip(vel.par_iter_mut())
+                .zip(rho.par_iter_mut().zip(pr.par_iter_mut()))
+                .enumerate()
+                .for_each(|(i, ((x, v), (r, pp)))| {
+                    let v0 = self.vel0[i];
+                    *x = self.pos0[i] + half * transport_velocity(phi, self.smoothed_vel[i], v0);
+                    *v = v0 + half * self.acc[i];
+                    *r = self.rho0[i] + half * self.drho[i];
+                    *pp = eos.pressure(*r);
+                });
+        }
+        self.images.update(&mut self.particles, &eos, self.scene.gravity);
+        self.rates()?;
+
+        // Corrector with the half-step rates.
+        let moved = {
+            let p = &mut self.particles;
+            let (pos, vel, rho, pr) = (&mut p.pos[..n], &mut p.vel[..n], &mut p.rho[..n], &mut p.p[..n]);
+            pos.par_iter_mut()
+                .zip(vel.par_iter_mut())
+                .zip(rho.par_iter_mut().zip(pr.par_iter_mut()))
+                .enumerate()
+                .map(|(i, ((x, v), (r, pp)))| {
+                    let v0 = self.vel0[i];
+                    let v1 = v0 + dt * self.acc[i];
+                    let step = dt * transport_velocity(phi, self.smoothed_vel[i], 0.5 * (v0 + v1));
+                    *x = self.pos0[i] + step;
+                    *v = v1;
+                    *r = self.rho0[i] + dt * self.drho[i];
+                    *pp = eos.pressure(*r);
+                    step.norm()
+                })
+                .reduce(|| 0.0, Real::max)
+        };
+        self.moved_since_rebuild += moved;
+        self.images.update(&mut self.particles, &eos, self.scene.gravity);
+
+        self.time += dt;
+        self.stats.steps += 1;
+        self.stats.dt_min = self.stats.dt_min.min(dt);
+        self.stats.dt_max = self.stats.dt_max.max(dt);
+
+        if let Some(ps) = self.scene.pressure_smoothing {
+            if self.stats.steps % ps.interval as u64 == 0 {
+                self.smooth_pressure(blend(&ps, eos.c0, dt, self.scene.h));
+            }
+        }
+        // A new neighbour epoch once some particle may have used half the skin.
+        if self.moved_since_rebuild > 0.5 * (self.list_radius - self.kernel.support()) {
+            self.rebuild()?;
+        }
+        // Rates at t^{n+1}: the next predictor's, and the next time step's maxima.
+        self.rates()
+    }
+
+    fn smooth_pressure(&mut self, alpha: Real) {
+        let n = self.particles.n_real;
+        self.scratch.resize(n, 0.0);
+        let p = &self.particles;
+        smoothed_pressure(
+            &p.pos,
+            &p.rho,
+            &p.p,
+            &p.mass,
+            &self.nl,
+            &self.kernel,
+            &self.scene.eos,
+            self.scene.gravity,
+            alpha,
+            &mut self.scratch,
+        );
+        let eos = self.scene.eos;
+        let p = &mut self.particles;
+        p.p[..n].copy_from_slice(&self.scratch);
+        for (r, &pp) in p.rho[..n].iter_mut().zip(&self.scratch) {
+            *r = eos.density(pp);
+        }
+        self.images.update(&mut self.particles, &eos, self.scene.gravity);
+    }
+
+    /// Evaluate the rates of the current state into the scratch arrays.
+    fn rates(&mut self) -> Result<(), SphError> {
+        let n = self.particles.n_real;
+        self.acc.resize(n, Vec2::zeros());
+        self.drho.resize(n, 0.0);
+        self.smoothed_vel.resize(n, Vec2::zeros());
+        let p = &self.particles;
+        if self.scene.renormalise {
+            self.correction.resize(n, Mat2::identity());
+            correction_matrices(&p.pos, &p.rho, &p.mass, &self.nl, &self.kernel, &mut self.correction);
+        }
+        let input = PassInput {
+            pos: &p.pos,
+            vel: &p.vel,
+            rho: &p.rho,
+            p: &p.p,
+            mass: &p.mass,
+            nl: &self.nl,
+            kernel: &self.kernel,
+            correction: &self.correction,
+        };
+        self.maxima = compute_rates(
+            &input,
+            &self.terms,
+            PassOutput { acc: &mut self.acc, drho: &mut self.drho, smoothed_vel: &mut self.smoothed_vel },
+        );
+        if !(self.maxima.speed.is_finite() && self.maxima.acc.is_finite()) {
+            return Err(self.first_non_finite());
+        }
+        Ok(())
+    }
+
+    fn first_non_finite(&self) -> SphError {
+        let p = &self.particles;
+        for i in 0..p.n_real {
+            let (field, bad) = if !(p.pos[i].x.is_finite() && p.pos[i].y.is_finite()) {
+                ("position", true)
+            } else if !(p.vel[i].x.is_finite() && p.vel[i].y.is_finite()) {
+                ("velocity", true)
+            } else if !p.rho[i].is_finite() {
+                ("density", true)
+            } else if !(self.acc[i].x.is_finite() && self.acc[i].y.is_finite()) {
+                ("acceleration", true)
+            } else {
+                ("", false)
+            };
+            if bad {
+                return SphError::NonFinite {
+                    field,
+                    time: self.time,
+                    step: self.stats.steps,
+                    id: p.id[i],
+                    x: p.pos[i].x,
+                    y: p.pos[i].y,
+                };
+            }
+        }
+        SphError::NonFinite { field: "rate maxima", time: self.time, step: self.stats.steps, id: 0, x: 0.0, y: 0.0 }
+    }
+
+    /// Start a new neighbour epoch: wrap periodic particles, check the
+    /// state, sort by cell, regenerate images and rebuild the lists.
+    fn rebuild(&mut self) -> Result<(), SphError> {
+        self.stats.rebuilds += 1;
+        self.moved_since_rebuild = 0.0;
+        self.particles.truncate_images();
+        self.images.clear();
+        let n = self.particles.n_real;
+        if !self.scene.periodic.is_empty() {
+            for x in &mut self.particles.pos[..n] {
+                self.scene.periodic.wrap(x);
+            }
+        }
+        self.check_state()?;
+        let escaped = |sim: &Self| {
+            let i = (0..n)
+                .find(|&i| {
+                    let x = sim.particles.pos[i];
+                    !(x.x.is_finite() && x.y.is_finite())
+                })
+                .unwrap_or(0);
+            let x = sim.particles.pos[i];
+            SphError::Escaped { id: sim.particles.id[i], x: x.x, y: x.y, time: sim.time, step: sim.stats.steps }
+        };
+        // Sort the real particles by cell.
+        if self.grid.build(&self.particles.pos[..n], self.list_radius).is_none() {
+            return Err(escaped(self));
+        }
+        self.order.clear();
+        self.order.extend_from_slice(self.grid.entries());
+        self.particles.permute_real(&self.order, &mut self.permute);
+
+        // Images: periodic copies first, then wall ghosts of real and periodic particles.
+        let radius = self.list_radius;
+        if !self.scene.periodic.is_empty() {
+            for i in 0..n {
+                self.scene.periodic.add_images(i as u32, self.particles.pos[i], radius, &mut self.images);
+            }
+        }
+        if !self.walls.is_empty() {
+            let id = identity_map();
+            for i in 0..n {
+                self.walls.add_ghosts(i as u32, &id, self.particles.pos[i], radius, &mut self.images);
+            }
+            let n_periodic = self.images.len();
+            for k in 0..n_periodic {
+                let (s, m) = (self.images.sources[k], self.images.maps[k]);
+                let x = m.apply(self.particles.pos[s as usize]);
+                self.walls.add_ghosts(s, &m, x, radius, &mut self.images);
+            }
+        }
+        self.particles.push_image_slots(self.images.len());
+        self.images.update(&mut self.particles, &self.scene.eos, self.scene.gravity);
+
+        if self.grid.build(&self.particles.pos, self.list_radius).is_none() {
+            return Err(escaped(self));
+        }
+        let hint = (std::f64::consts::PI * (self.list_radius / self.scene.spacing).powi(2) * 1.6) as usize;
+        self.nl.build(&self.grid, &self.particles.pos, n, self.list_radius, hint);
+        Ok(())
+    }
+
+    /// Escapes, wall crossings and density outside the band.
+    fn check_state(&self) -> Result<(), SphError> {
+        let p = &self.particles;
+        let (lo, hi) = self.scene.bounds;
+        let band = self.scene.density_band * self.scene.eos.rho0;
+        for i in 0..p.n_real {
+            let x = p.pos[i];
+            let (id, time, step) = (p.id[i], self.time, self.stats.steps);
+            if !(x.x >= lo.x && x.x <= hi.x && x.y >= lo.y && x.y <= hi.y) {
+                return Err(SphError::Escaped { id, x: x.x, y: x.y, time, step });
+            }
+            if (p.rho[i] - self.scene.eos.rho0).abs() > band || !p.rho[i].is_finite() {
+                return Err(SphError::DensityOutOfBand { rho: p.rho[i], id, x: x.x, y: x.y, time, step });
+            }
+            if let Some(d) = self.walls.signed_distance(x) {
+                if d < 0.0 {
+                    return Err(SphError::BehindWall { id, depth: -d, x: x.x, y: x.y, time, step });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Vorticity dv/dx - du/dy [1/s] of every fluid particle into `out`,
+    /// with renormalised gradients.
+    pub fn vorticity(&self, out: &mut Vec<Real>) {
+        let p = &self.particles;
+        out.resize(p.n_real, 0.0);
+        vorticity(&p.pos, &p.vel, &p.rho, &p.mass, &self.nl, &self.kernel, out);
+    }
+
+    /// Kinetic energy per unit width of the fluid [J/m].
+    pub fn kinetic_energy(&self) -> Real {
+        let p = &self.particles;
+        (0..p.n_real).map(|i| 0.5 * p.mass[i] * p.vel[i].norm_squared()).sum()
+    }
+
+    /// Bytes held per fluid particle by the solver's arrays (approximate).
+    pub fn bytes_per_particle(&self) -> Real {
+        let n = self.particles.n_real.max(1) as Real;
+        let total = self.particles.pos.capacity() * (16 + 16 + 8 + 8 + 8 + 4)
+            + self.nl.bytes()
+            + self.pos0.capacity() * (16 + 16 + 8 + 16 + 8 + 16 + 32 + 8)
+            + self.images.len() * (4 + 56);
+        total as Real / n
+    }
+}
