@@ -109,7 +109,7 @@ impl GhostWalls {
                     let mb = ImageMap::mirror(point, b.normal, no_slip);
                     let mut map = mb.after(&ma);
                     if no_slip {
-                        map.velocity = -Mat2::identity();
+                        map.viscous = -Mat2::identity();
                     }
                     corners.push(ConcaveCorner { point, map });
                 }
@@ -199,6 +199,7 @@ pub fn identity_map() -> ImageMap {
         position: Mat2::identity(),
         offset: Vec2::zeros(),
         velocity: Mat2::identity(),
+        viscous: Mat2::identity(),
         hydrostatic: false,
     }
 }

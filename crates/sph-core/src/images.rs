@@ -7,6 +7,15 @@
 //! periodic: v) and, for wall images, its pressure is the source's plus the
 //! hydrostatic difference rho0 g . (x_image - x_source), so that a fluid at
 //! rest next to a wall feels no spurious force.
+//!
+//! An image has two velocities. The kinematic one (the mirror of v across
+//! the wall, for any wall) enters continuity and XSPH: it makes the normal
+//! velocity vanish at the wall without inventing a relative motion along it.
+//! The viscous one (-v for a no-slip wall, the mirror of v for a free-slip
+//! wall) enters only the viscous term, where it puts zero velocity on the
+//! wall. Using -v in continuity as well turns the tangential motion of the
+//! first fluid row into a spurious compression; it made a still tank go
+//! unstable along its side walls within two seconds.
 
 use rayon::prelude::*;
 
@@ -21,8 +30,10 @@ pub struct ImageMap {
     pub position: Mat2,
     /// Offset of the position map [m].
     pub offset: Vec2,
-    /// Velocity map: v_image = velocity * v_source.
+    /// Kinematic velocity map: v_image = velocity * v_source.
     pub velocity: Mat2,
+    /// Velocity map for the viscous term only.
+    pub viscous: Mat2,
     /// Whether the image pressure gets the hydrostatic correction (walls).
     pub hydrostatic: bool,
 }
@@ -34,6 +45,7 @@ impl ImageMap {
             position: Mat2::identity(),
             offset: shift,
             velocity: Mat2::identity(),
+            viscous: Mat2::identity(),
             hydrostatic: false,
         }
     }
@@ -45,7 +57,8 @@ impl ImageMap {
         Self {
             position: reflect,
             offset: 2.0 * normal * normal.dot(&point),
-            velocity: if no_slip { -Mat2::identity() } else { reflect },
+            velocity: reflect,
+            viscous: if no_slip { -Mat2::identity() } else { reflect },
             hydrostatic: true,
         }
     }
@@ -56,6 +69,7 @@ impl ImageMap {
             position: self.position * first.position,
             offset: self.position * first.offset + self.offset,
             velocity: self.velocity * first.velocity,
+            viscous: self.viscous * first.viscous,
             hydrostatic: self.hydrostatic || first.hydrostatic,
         }
     }
@@ -106,23 +120,26 @@ impl ImageSet {
         let n_real = particles.n_real;
         let (real_pos, image_pos) = particles.pos.split_at_mut(n_real);
         let (real_vel, image_vel) = particles.vel.split_at_mut(n_real);
+        let (real_visc, image_visc) = particles.vel_visc.split_at_mut(n_real);
+        real_visc.copy_from_slice(real_vel);
         let (real_p, image_p) = particles.p.split_at_mut(n_real);
         let (_, image_rho) = particles.rho.split_at_mut(n_real);
         let (real_mass, image_mass) = particles.mass.split_at_mut(n_real);
         let (real_id, image_id) = particles.id.split_at_mut(n_real);
         image_pos
             .par_iter_mut()
-            .zip(image_vel.par_iter_mut())
+            .zip(image_vel.par_iter_mut().zip(image_visc.par_iter_mut()))
             .zip(image_p.par_iter_mut())
             .zip(image_rho.par_iter_mut())
             .zip(image_mass.par_iter_mut())
             .zip(image_id.par_iter_mut())
             .zip(self.sources.par_iter().zip(self.maps.par_iter()))
-            .for_each(|((((((x, v), p), rho), m), id), (&s, map))| {
+            .for_each(|((((((x, (v, vv)), p), rho), m), id), (&s, map))| {
                 let s = s as usize;
                 let xs = real_pos[s];
                 *x = map.apply(xs);
                 *v = map.velocity * real_vel[s];
+                *vv = map.viscous * real_vel[s];
                 let dp = if map.hydrostatic {
                     eos.rho0 * gravity.dot(&(*x - xs))
                 } else {
@@ -146,7 +163,8 @@ mod tests {
         let x = Vec2::new(0.3, 0.13);
         let xi = bed.apply(x);
         assert!((xi - Vec2::new(0.3, 0.07)).norm() < 1e-15);
-        assert_eq!(bed.velocity * Vec2::new(1.0, 2.0), Vec2::new(-1.0, -2.0));
+        assert_eq!(bed.viscous * Vec2::new(1.0, 2.0), Vec2::new(-1.0, -2.0));
+        assert_eq!(bed.velocity * Vec2::new(1.0, 2.0), Vec2::new(1.0, -2.0));
         let wall = ImageMap::mirror(Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0), false);
         assert_eq!(wall.velocity * Vec2::new(1.0, 2.0), Vec2::new(-1.0, 2.0));
         // Double mirror through the corner (0, 0.1) is a point reflection.

@@ -28,6 +28,9 @@ pub struct Particles {
     pub pos: Vec<Vec2>,
     /// Velocity [m/s].
     pub vel: Vec<Vec2>,
+    /// Velocity seen by the viscous term [m/s]: equal to `vel` for real
+    /// particles, the no-slip ghost velocity for wall images.
+    pub vel_visc: Vec<Vec2>,
     /// Density [kg/m^3].
     pub rho: Vec<Real>,
     /// Pressure [Pa].
@@ -61,6 +64,7 @@ impl Particles {
         debug_assert_eq!(self.n_real, self.len(), "images must be dropped first");
         self.pos.push(init.pos);
         self.vel.push(init.vel);
+        self.vel_visc.push(init.vel);
         self.rho.push(init.rho);
         self.p.push(p);
         self.mass.push(init.mass);
@@ -73,6 +77,7 @@ impl Particles {
         let n = self.n_real;
         self.pos.truncate(n);
         self.vel.truncate(n);
+        self.vel_visc.truncate(n);
         self.rho.truncate(n);
         self.p.truncate(n);
         self.mass.truncate(n);
@@ -84,6 +89,7 @@ impl Particles {
         let n = self.len() + count;
         self.pos.resize(n, Vec2::zeros());
         self.vel.resize(n, Vec2::zeros());
+        self.vel_visc.resize(n, Vec2::zeros());
         self.rho.resize(n, 0.0);
         self.p.resize(n, 0.0);
         self.mass.resize(n, 0.0);

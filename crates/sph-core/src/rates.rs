@@ -20,6 +20,8 @@ pub struct PassInput<'a> {
     pub pos: &'a [Vec2],
     /// Velocities [m/s].
     pub vel: &'a [Vec2],
+    /// Velocities for the viscous term [m/s] (no-slip ghosts: -v).
+    pub vel_visc: &'a [Vec2],
     /// Densities [kg/m^3].
     pub rho: &'a [Real],
     /// Pressures [Pa].
@@ -126,7 +128,8 @@ fn run<const VISC: bool, const AV: bool, const RENORM: bool>(
                 let vij = vi - vj;
                 acc += pressure_acceleration(mj, pr_i, input.p[j] / (rho_j * rho_j), grad);
                 if VISC {
-                    acc += laminar_viscous_acceleration(mj, terms.viscosity, rho_i, rho_j, r_sq, f, eta_sq, vij);
+                    let vij_visc = vi - input.vel_visc[j];
+                    acc += laminar_viscous_acceleration(mj, terms.viscosity, rho_i, rho_j, r_sq, f, eta_sq, vij_visc);
                 }
                 if AV {
                     acc += artificial_viscous_acceleration(

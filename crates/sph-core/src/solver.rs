@@ -307,6 +307,7 @@ impl Simulation {
         let input = PassInput {
             pos: &p.pos,
             vel: &p.vel,
+            vel_visc: &p.vel_visc,
             rho: &p.rho,
             p: &p.p,
             mass: &p.mass,

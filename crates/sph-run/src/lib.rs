@@ -1,1 +1,26 @@
-pub fn x(){}
+//! # sph-run: the executor
+//!
+//! Case file (TOML, SI units) -> [`Scene`](sph_core::Scene) -> solver ->
+//! `frames.parquet` + `run.json` (+ VTK). The binary `sph-run` is a thin
+//! shell over [`run_case`]; `sph-validate` runs the validation ladder.
+//!
+//! ```no_run
+//! use sph_run::{load_case, run_case, RunOptions};
+//! let case = load_case("cases/validation/hydrostatic.toml".as_ref(), &[]).unwrap();
+//! let opts = RunOptions { out: "runs/hydrostatic".into(), threads: 0, vtk: false, progress: true,
+//!                         case_text: String::new() };
+//! run_case(&case, &opts).unwrap();
+//! ```
+
+pub mod atomic;
+pub mod case;
+pub mod frames;
+pub mod run_info;
+pub mod runner;
+pub mod scenes;
+pub mod validation;
+pub mod vtk;
+
+pub use case::{load_case, parse_case, Case, CaseError};
+pub use run_info::RunInfo;
+pub use runner::{run_case, RunOptions, RunOutcome};

@@ -1,0 +1,440 @@
+//! The case file: TOML in SI units, every key documented in `cases/README.md`.
+//!
+//! A case is read as a TOML table, `--set section.key=value` overrides are
+//! applied to that table, and only then is it turned into [`Case`], so an
+//! override is checked exactly like a key written in the file. Unknown keys
+//! are refused.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+/// Errors reading a case; each renders as one line naming file and key.
+#[derive(Debug, thiserror::Error)]
+pub enum CaseError {
+    /// The file could not be read.
+    #[error("{file}: cannot read: {reason}")]
+    Io {
+        /// Case file.
+        file: String,
+        /// OS error.
+        reason: String,
+    },
+    /// TOML syntax or a key of the wrong type / unknown key.
+    #[error("{file}: {reason}")]
+    Parse {
+        /// Case file.
+        file: String,
+        /// What serde/toml reported, on one line.
+        reason: String,
+    },
+    /// A `--set` argument that is not `section.key=value`.
+    #[error("--set {arg}: {reason}")]
+    Override {
+        /// The argument.
+        arg: String,
+        /// Why it was refused.
+        reason: String,
+    },
+    /// A value out of range or inconsistent with another.
+    #[error("{file}: {key} = {value}: {reason}")]
+    Invalid {
+        /// Case file.
+        file: String,
+        /// Dotted key.
+        key: String,
+        /// Offending value.
+        value: String,
+        /// Why.
+        reason: String,
+    },
+}
+
+/// A whole case file.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Case {
+    /// Short name (defaults to the file stem).
+    #[serde(default)]
+    pub name: String,
+    /// Free text.
+    #[serde(default)]
+    pub description: String,
+    /// Time control.
+    pub time: TimeSection,
+    /// Output control.
+    pub output: OutputSection,
+    /// Resolution.
+    pub particles: ParticlesSection,
+    /// Fluid properties.
+    #[serde(default)]
+    pub fluid: FluidSection,
+    /// Numerical method switches.
+    #[serde(default)]
+    pub numerics: NumericsSection,
+    /// The geometry and initial state.
+    pub scene: SceneSection,
+    /// Resolutions and metric for `make validate`.
+    #[serde(default)]
+    pub validation: Option<ValidationSection>,
+}
+
+/// `[time]`.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct TimeSection {
+    /// Simulated end time [s].
+    pub end: f64,
+}
+
+/// `[output]`.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSection {
+    /// Interval between frames [s].
+    pub interval: f64,
+}
+
+/// `[particles]`.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ParticlesSection {
+    /// Initial spacing Sigma [m].
+    pub spacing: f64,
+    /// h / Sigma [-].
+    #[serde(default = "default_h_ratio")]
+    pub h_over_spacing: f64,
+}
+
+fn default_h_ratio() -> f64 {
+    1.5
+}
+
+/// `[fluid]`.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct FluidSection {
+    /// Reference density [kg/m^3].
+    pub rho0: f64,
+    /// Speed of sound [m/s].
+    pub c0: f64,
+    /// Background pressure p0 [Pa].
+    pub background_pressure: f64,
+    /// Laminar kinematic viscosity [m^2/s].
+    pub viscosity: f64,
+    /// Gravity [m/s^2], x and y.
+    pub gravity: [f64; 2],
+}
+
+impl Default for FluidSection {
+    fn default() -> Self {
+        Self { rho0: 1000.0, c0: 30.0, background_pressure: 0.0, viscosity: 1e-6, gravity: [0.0, -9.81] }
+    }
+}
+
+/// `[numerics]`.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct NumericsSection {
+    /// XSPH coefficient phi_v [-].
+    pub xsph: f64,
+    /// Renormalised gradient in continuity.
+    pub renormalise: bool,
+    /// Monaghan artificial viscosity alpha [-] (0 = off).
+    pub artificial_viscosity: f64,
+    /// Acoustic CFL number.
+    pub cfl: f64,
+    /// Neighbour-list skin, fraction of 2h.
+    pub skin: f64,
+    /// Pressure smoothing.
+    pub pressure_smoothing: SmoothingSection,
+}
+
+impl Default for NumericsSection {
+    fn default() -> Self {
+        Self {
+            xsph: 0.01,
+            renormalise: true,
+            artificial_viscosity: 0.0,
+            cfl: 0.25,
+            skin: 0.1,
+            pressure_smoothing: SmoothingSection::default(),
+        }
+    }
+}
+
+/// `[numerics.pressure_smoothing]`.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct SmoothingSection {
+    /// On or off.
+    pub enabled: bool,
+    /// theta: blend per acoustic crossing of h.
+    pub strength: f64,
+    /// Steps between applications.
+    pub interval: u32,
+}
+
+impl Default for SmoothingSection {
+    fn default() -> Self {
+        Self { enabled: true, strength: 1.0, interval: 1 }
+    }
+}
+
+/// `[scene]`: one of the scene kinds, chosen by `kind`.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum SceneSection {
+    /// Still water in a rectangular tank.
+    Tank {
+        /// Tank width [m].
+        width: f64,
+        /// Water depth H [m].
+        depth: f64,
+        /// Wall height [m].
+        height: f64,
+    },
+    /// Flow between plates driven by a body force, periodic in x.
+    Poiseuille {
+        /// Plate distance L [m].
+        gap: f64,
+        /// Periodic length [m].
+        length: f64,
+        /// Body force F along x [m/s^2].
+        force: f64,
+    },
+    /// Taylor-Green vortex in a periodic unit box, no gravity.
+    TaylorGreen {
+        /// Box side L [m].
+        side: f64,
+        /// Velocity scale U [m/s].
+        velocity: f64,
+        /// Reynolds number U L / nu (sets the viscosity).
+        reynolds: f64,
+    },
+    /// Water column of width a and height `height` collapsing in a tank.
+    DamBreak {
+        /// Column width a [m].
+        column_width: f64,
+        /// Column height [m].
+        column_height: f64,
+        /// Tank length [m].
+        tank_length: f64,
+        /// Tank wall height [m].
+        tank_height: f64,
+    },
+}
+
+impl SceneSection {
+    /// The `kind` string.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            SceneSection::Tank { .. } => "tank",
+            SceneSection::Poiseuille { .. } => "poiseuille",
+            SceneSection::TaylorGreen { .. } => "taylor_green",
+            SceneSection::DamBreak { .. } => "dam_break",
+        }
+    }
+}
+
+/// `[validation]`: how `make validate` runs and scores the case.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ValidationSection {
+    /// Spacings to run [m], coarse to fine.
+    pub spacings: Vec<f64>,
+}
+
+/// Read `path`, apply `overrides` (`section.key=value`) and check the result.
+pub fn load_case(path: &Path, overrides: &[String]) -> Result<Case, CaseError> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| CaseError::Io { file: file.clone(), reason: e.to_string() })?;
+    let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    parse_case(&text, &file, &stem, overrides)
+}
+
+/// Parse case text (see [`load_case`]); `file` names it in errors.
+pub fn parse_case(text: &str, file: &str, default_name: &str, overrides: &[String]) -> Result<Case, CaseError> {
+    let mut table: toml::Table =
+        text.parse().map_err(|e: toml::de::Error| CaseError::Parse { file: file.into(), reason: one_line(&e) })?;
+    for arg in overrides {
+        apply_override(&mut table, arg)?;
+    }
+    let mut case: Case = toml::Value::Table(table)
+        .try_into()
+        .map_err(|e: toml::de::Error| CaseError::Parse { file: file.into(), reason: one_line(&e) })?;
+    if case.name.is_empty() {
+        case.name = default_name.to_string();
+    }
+    check_case(&case, file)?;
+    Ok(case)
+}
+
+fn one_line(e: &toml::de::Error) -> String {
+    let msg = e.message().replace('\n', " ");
+    match e.span() {
+        Some(span) => format!("{msg} (at byte {})", span.start),
+        None => msg,
+    }
+}
+
+fn apply_override(table: &mut toml::Table, arg: &str) -> Result<(), CaseError> {
+    let err = |reason: &str| CaseError::Override { arg: arg.into(), reason: reason.into() };
+    let (key, raw) = arg.split_once('=').ok_or_else(|| err("expected section.key=value"))?;
+    let path: Vec<&str> = key.trim().split('.').collect();
+    if path.iter().any(|p| p.is_empty()) {
+        return Err(err("empty key component"));
+    }
+    // A value is TOML if it parses as one, otherwise a bare string.
+    let value = format!("v = {raw}")
+        .parse::<toml::Table>()
+        .ok()
+        .and_then(|mut t| t.remove("v"))
+        .unwrap_or_else(|| toml::Value::String(raw.to_string()));
+    let (last, parents) = path.split_last().expect("non-empty");
+    let mut cur = table;
+    for p in parents {
+        cur = cur
+            .entry(p.to_string())
+            .or_insert_with(|| toml::Value::Table(toml::Table::new()))
+            .as_table_mut()
+            .ok_or_else(|| err(&format!("`{p}` is not a section")))?;
+    }
+    cur.insert(last.to_string(), value);
+    Ok(())
+}
+
+/// Range and consistency checks beyond types.
+fn check_case(case: &Case, file: &str) -> Result<(), CaseError> {
+    let invalid = |key: &str, value: f64, reason: &str| {
+        Err(CaseError::Invalid { file: file.into(), key: key.into(), value: value.to_string(), reason: reason.into() })
+    };
+    let positive = [
+        ("time.end", case.time.end),
+        ("output.interval", case.output.interval),
+        ("particles.spacing", case.particles.spacing),
+        ("particles.h_over_spacing", case.particles.h_over_spacing),
+        ("fluid.rho0", case.fluid.rho0),
+        ("fluid.c0", case.fluid.c0),
+        ("numerics.cfl", case.numerics.cfl),
+    ];
+    for (key, v) in positive {
+        if !(v > 0.0 && v.is_finite()) {
+            return invalid(key, v, "must be a positive number");
+        }
+    }
+    if case.fluid.viscosity < 0.0 {
+        return invalid("fluid.viscosity", case.fluid.viscosity, "must not be negative");
+    }
+    if !(0.0..=1.0).contains(&case.numerics.xsph) {
+        return invalid("numerics.xsph", case.numerics.xsph, "must lie in [0, 1]");
+    }
+    if case.numerics.cfl > 0.5 {
+        return invalid("numerics.cfl", case.numerics.cfl, "above the stable limit 0.5 of the predictor-corrector");
+    }
+    if case.output.interval > case.time.end {
+        return invalid("output.interval", case.output.interval, "longer than time.end");
+    }
+    let dx = case.particles.spacing;
+    let need = |key: &str, v: f64, min_cells: f64| {
+        if !(v > 0.0 && v.is_finite()) {
+            invalid(key, v, "must be a positive number")
+        } else if v < min_cells * dx {
+            invalid(key, v, &format!("shorter than {min_cells} particle spacings ({dx} m)"))
+        } else {
+            Ok(())
+        }
+    };
+    match &case.scene {
+        SceneSection::Tank { width, depth, height } => {
+            need("scene.width", *width, 4.0)?;
+            need("scene.depth", *depth, 3.0)?;
+            need("scene.height", *height, 3.0)?;
+            if depth > height {
+                return invalid("scene.depth", *depth, "water deeper than the tank walls are high");
+            }
+        }
+        SceneSection::Poiseuille { gap, length, force } => {
+            need("scene.gap", *gap, 4.0)?;
+            need("scene.length", *length, 4.0 * case.particles.h_over_spacing)?;
+            if !force.is_finite() {
+                return invalid("scene.force", *force, "must be finite");
+            }
+        }
+        SceneSection::TaylorGreen { side, velocity, reynolds } => {
+            need("scene.side", *side, 4.0 * case.particles.h_over_spacing)?;
+            if !(*velocity > 0.0) {
+                return invalid("scene.velocity", *velocity, "must be positive");
+            }
+            if !(*reynolds > 0.0) {
+                return invalid("scene.reynolds", *reynolds, "must be positive");
+            }
+        }
+        SceneSection::DamBreak { column_width, column_height, tank_length, tank_height } => {
+            need("scene.column_width", *column_width, 3.0)?;
+            need("scene.column_height", *column_height, 3.0)?;
+            if tank_length < column_width {
+                return invalid("scene.tank_length", *tank_length, "shorter than the water column");
+            }
+            if tank_height < column_height {
+                return invalid("scene.tank_height", *tank_height, "lower than the water column");
+            }
+        }
+    }
+    if let Some(v) = &case.validation {
+        if v.spacings.is_empty() || v.spacings.iter().any(|s| !(*s > 0.0)) {
+            return Err(CaseError::Invalid {
+                file: file.into(),
+                key: "validation.spacings".into(),
+                value: format!("{:?}", v.spacings),
+                reason: "needs at least one positive spacing".into(),
+            });
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TANK: &str = r#"
+        [time]
+        end = 1.0
+        [output]
+        interval = 0.1
+        [particles]
+        spacing = 0.01
+        [scene]
+        kind = "tank"
+        width = 0.2
+        depth = 0.1
+        height = 0.2
+    "#;
+
+    #[test]
+    fn parses_and_applies_overrides() {
+        let c = parse_case(TANK, "tank.toml", "tank", &["particles.spacing=0.005".into(), "time.end=2".into()]).unwrap();
+        assert_eq!(c.particles.spacing, 0.005);
+        assert_eq!(c.time.end, 2.0);
+        assert_eq!(c.name, "tank");
+        assert_eq!(c.fluid.c0, 30.0);
+    }
+
+    #[test]
+    fn rejects_unknown_key_naming_it() {
+        let text = TANK.replace("spacing = 0.01", "spacing = 0.01\nspacng = 0.02");
+        let e = parse_case(&text, "bad.toml", "bad", &[]).unwrap_err().to_string();
+        assert!(e.contains("bad.toml") && e.contains("spacng") && !e.contains('\n'), "{e}");
+        let e = parse_case(TANK, "t.toml", "t", &["scene.widht=1".into()]).unwrap_err().to_string();
+        assert!(e.contains("widht"), "{e}");
+    }
+
+    #[test]
+    fn rejects_impossible_geometry() {
+        let e = parse_case(TANK, "t.toml", "t", &["scene.depth=0.3".into()]).unwrap_err().to_string();
+        assert!(e.contains("scene.depth") && e.contains("deeper"), "{e}");
+        let e = parse_case(TANK, "t.toml", "t", &["particles.spacing=-1".into()]).unwrap_err().to_string();
+        assert!(e.contains("particles.spacing"), "{e}");
+    }
+}

@@ -1,0 +1,111 @@
+//! `frames.parquet`: one row per fluid particle per frame, sorted by `t`
+//! then `id` (DESIGN.md file contract). Written to a temporary name and
+//! renamed when the run ends, so a reader never sees a half-written file.
+
+use std::fs::File;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use anyhow::{Context, Result};
+use arrow::array::{ArrayRef, Float64Array, UInt32Array};
+use arrow::datatypes::{DataType, Field, Schema};
+use arrow::record_batch::RecordBatch;
+use parquet::arrow::ArrowWriter;
+use parquet::basic::Compression;
+use parquet::file::properties::WriterProperties;
+use parquet::format::KeyValue;
+use sph_core::Simulation;
+
+/// Columns of every frames file, in order, with their units.
+pub const COLUMNS: [(&str, &str); 9] = [
+    ("t", "s"),
+    ("id", "-"),
+    ("x", "m"),
+    ("y", "m"),
+    ("u", "m/s"),
+    ("v", "m/s"),
+    ("p", "Pa"),
+    ("rho", "kg/m^3"),
+    ("vort", "1/s"),
+];
+
+/// Streaming writer of `frames.parquet`.
+pub struct FrameWriter {
+    writer: ArrowWriter<File>,
+    schema: Arc<Schema>,
+    tmp: PathBuf,
+    path: PathBuf,
+    order: Vec<u32>,
+    vort: Vec<f64>,
+    frames: usize,
+}
+
+impl FrameWriter {
+    /// Open `path` (through a temporary sibling) with key-value `metadata`.
+    pub fn create(path: &Path, metadata: Vec<(String, String)>) -> Result<Self> {
+        let fields: Vec<Field> = COLUMNS
+            .iter()
+            .map(|(name, _)| {
+                let ty = if *name == "id" { DataType::UInt32 } else { DataType::Float64 };
+                Field::new(*name, ty, false)
+            })
+            .collect();
+        let schema = Arc::new(Schema::new(fields));
+        let tmp = path.with_file_name(format!(
+            ".{}.partial",
+            path.file_name().map(|n| n.to_string_lossy()).unwrap_or_default()
+        ));
+        let file = File::create(&tmp).with_context(|| format!("{}: cannot create", tmp.display()))?;
+        let mut kv: Vec<KeyValue> = metadata.into_iter().map(|(k, v)| KeyValue::new(k, v)).collect();
+        let units: Vec<String> = COLUMNS.iter().map(|(n, u)| format!("\"{n}\":\"{u}\"")).collect();
+        kv.push(KeyValue::new("units".to_string(), format!("{{{}}}", units.join(","))));
+        let props = WriterProperties::builder()
+            .set_compression(Compression::SNAPPY)
+            .set_key_value_metadata(Some(kv))
+            .build();
+        let writer = ArrowWriter::try_new(file, schema.clone(), Some(props))?;
+        Ok(Self { writer, schema, tmp, path: path.to_path_buf(), order: Vec::new(), vort: Vec::new(), frames: 0 })
+    }
+
+    /// Append the current state of `sim` as one frame.
+    pub fn write_frame(&mut self, sim: &Simulation) -> Result<()> {
+        let p = sim.particles();
+        let n = p.n_real;
+        sim.vorticity(&mut self.vort);
+        self.order.clear();
+        self.order.extend(0..n as u32);
+        self.order.sort_unstable_by_key(|&i| p.id[i as usize]);
+        let t = sim.time();
+        let col = |f: &dyn Fn(usize) -> f64| -> ArrayRef {
+            Arc::new(Float64Array::from_iter_values(self.order.iter().map(|&i| f(i as usize))))
+        };
+        let columns: Vec<ArrayRef> = vec![
+            Arc::new(Float64Array::from(vec![t; n])),
+            Arc::new(UInt32Array::from_iter_values(self.order.iter().map(|&i| p.id[i as usize]))),
+            col(&|i| p.pos[i].x),
+            col(&|i| p.pos[i].y),
+            col(&|i| p.vel[i].x),
+            col(&|i| p.vel[i].y),
+            col(&|i| p.p[i]),
+            col(&|i| p.rho[i]),
+            col(&|i| self.vort[i]),
+        ];
+        let batch = RecordBatch::try_new(self.schema.clone(), columns)?;
+        self.writer.write(&batch)?;
+        self.frames += 1;
+        Ok(())
+    }
+
+    /// Frames written so far.
+    pub fn frames(&self) -> usize {
+        self.frames
+    }
+
+    /// Close the file and move it to its final name.
+    pub fn finish(self) -> Result<PathBuf> {
+        self.writer.close()?;
+        std::fs::rename(&self.tmp, &self.path)
+            .with_context(|| format!("{}: cannot move into place", self.path.display()))?;
+        Ok(self.path)
+    }
+}

@@ -1,0 +1,65 @@
+//! `sph-run CASE.toml --out DIR [--set section.key=value ...] [--threads N] [--vtk]`
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::Parser;
+use sph_run::{load_case, run_case, RunOptions, RunOutcome};
+
+/// Run one SPH case and write DIR/frames.parquet and DIR/run.json.
+#[derive(Parser, Debug)]
+#[command(version, about)]
+struct Args {
+    /// Case file (TOML, SI units; keys in cases/README.md).
+    case: PathBuf,
+    /// Output directory.
+    #[arg(long, short)]
+    out: PathBuf,
+    /// Override a case key, e.g. --set particles.spacing=0.005 (repeatable).
+    #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
+    set: Vec<String>,
+    /// Worker threads (default: all cores).
+    #[arg(long, default_value_t = 0)]
+    threads: usize,
+    /// Also write one .vtu per frame and DIR/frames.pvd for ParaView.
+    #[arg(long)]
+    vtk: bool,
+    /// No progress output.
+    #[arg(long, short)]
+    quiet: bool,
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    let case = match load_case(&args.case, &args.set) {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let case_text = toml::to_string(&case).unwrap_or_default();
+    let opts = RunOptions { out: args.out.clone(), threads: args.threads, vtk: args.vtk, progress: !args.quiet, case_text };
+    match run_case(&case, &opts) {
+        Ok(RunOutcome::Finished(info)) => {
+            eprintln!(
+                "{}: {} steps, {:.3} s simulated in {:.1} s ({:.2e} particle-steps/s); output in {}",
+                info.case,
+                info.steps,
+                info.sim_time,
+                info.wall_s,
+                info.particle_steps_per_s,
+                args.out.display()
+            );
+            ExitCode::SUCCESS
+        }
+        Ok(RunOutcome::Stopped(_, e)) => {
+            eprintln!("error: {}: stopped: {e}; files in {} are readable", case.name, args.out.display());
+            ExitCode::from(3)
+        }
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(1)
+        }
+    }
+}

@@ -1,0 +1,55 @@
+//! `run.json`: what was run, how long it took and how it ended, plus the
+//! geometry the analysis stages need (DESIGN.md file contract).
+
+use serde::Serialize;
+
+use crate::scenes::Geometry;
+
+/// The record of one run.
+#[derive(Debug, Clone, Serialize)]
+pub struct RunInfo {
+    /// Case name.
+    pub case: String,
+    /// Scene kind.
+    pub kind: String,
+    /// Initial particle spacing [m].
+    pub spacing: f64,
+    /// Smoothing length [m].
+    pub h: f64,
+    /// Fluid particles, mean over the frames.
+    pub fluid_particles: f64,
+    /// Image (ghost and periodic) particles, mean over the frames.
+    pub image_particles: f64,
+    /// Time steps taken.
+    pub steps: u64,
+    /// Simulated time reached [s].
+    pub sim_time: f64,
+    /// Wall time of the time-step loop alone [s].
+    pub wall_s: f64,
+    /// Wall time of set-up [s].
+    pub setup_s: f64,
+    /// Wall time spent writing output [s].
+    pub output_s: f64,
+    /// Worker threads.
+    pub threads: usize,
+    /// Smallest time step [s].
+    pub dt_min: f64,
+    /// Largest time step [s].
+    pub dt_max: f64,
+    /// Neighbour-list rebuilds.
+    pub rebuilds: u64,
+    /// Frames written.
+    pub frames: usize,
+    /// `true`, or why the run stopped early.
+    pub finished: serde_json::Value,
+    /// Particle-steps per second of the step loop.
+    pub particle_steps_per_s: f64,
+    /// Last checkpoint written (none yet: resume arrives with the robustness work).
+    pub checkpoint: Option<String>,
+    /// Crate version.
+    pub version: String,
+    /// Git revision of the build.
+    pub git_revision: String,
+    /// Walls, periodic extents and bounds.
+    pub geometry: Geometry,
+}

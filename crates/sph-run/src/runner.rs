@@ -1,0 +1,207 @@
+//! Run a case: build the scene, advance the solver frame by frame, write
+//! `frames.parquet` (and VTK if asked), report progress, and write
+//! `run.json` however the run ends.
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use anyhow::{Context, Result};
+use indicatif::{ProgressBar, ProgressStyle};
+use sph_core::{Simulation, SphError};
+
+use crate::case::Case;
+use crate::frames::FrameWriter;
+use crate::run_info::RunInfo;
+use crate::scenes::build_scene;
+use crate::vtk::VtkSeries;
+
+/// Options of one run.
+#[derive(Debug, Clone)]
+pub struct RunOptions {
+    /// Output directory.
+    pub out: PathBuf,
+    /// Worker threads (0: rayon's default).
+    pub threads: usize,
+    /// Also write VTK.
+    pub vtk: bool,
+    /// Show progress (bar on a terminal, log lines otherwise).
+    pub progress: bool,
+    /// The case text as run, for the Parquet metadata.
+    pub case_text: String,
+}
+
+/// How a run ended.
+#[derive(Debug)]
+pub enum RunOutcome {
+    /// Reached `time.end`.
+    Finished(RunInfo),
+    /// The solver stopped with a diagnosis; files are closed and readable.
+    Stopped(RunInfo, SphError),
+}
+
+/// Git revision baked in at build time.
+pub const GIT_REVISION: &str = env!("SPH_GIT_REVISION");
+
+/// Run `case` with `opts`.
+pub fn run_case(case: &Case, opts: &RunOptions) -> Result<RunOutcome> {
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(opts.threads).build()?;
+    pool.install(|| run_in_pool(case, opts, pool.current_num_threads()))
+}
+
+fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutcome> {
+    let setup_start = Instant::now();
+    std::fs::create_dir_all(&opts.out).with_context(|| format!("{}: cannot create", opts.out.display()))?;
+    let built = build_scene(case);
+    let geometry = built.geometry.clone();
+    let mut sim = Simulation::new(built.scene).map_err(|e| anyhow::anyhow!("{}: {e}", case.name))?;
+    let metadata = vec![
+        ("case".to_string(), opts.case_text.clone()),
+        ("case_name".to_string(), case.name.clone()),
+        ("sph_run_version".to_string(), env!("CARGO_PKG_VERSION").to_string()),
+        ("git_revision".to_string(), GIT_REVISION.to_string()),
+    ];
+    let mut frames = FrameWriter::create(&opts.out.join("frames.parquet"), metadata)?;
+    let mut vtk = if opts.vtk { Some(VtkSeries::new(&opts.out)?) } else { None };
+    let setup_s = setup_start.elapsed().as_secs_f64();
+
+    let n_frames = (case.time.end / case.output.interval + 1e-9).floor() as usize;
+    let progress = Progress::new(opts.progress, case.time.end, &case.name);
+    let mut loop_time = Duration::ZERO;
+    let mut output_time = Duration::ZERO;
+    let mut particle_sum = 0.0;
+    let mut image_sum = 0.0;
+    let mut particle_steps = 0.0;
+    let mut stop: Option<SphError> = None;
+    for k in 0..=n_frames {
+        if k > 0 {
+            let target = (k as f64 * case.output.interval).min(case.time.end);
+            let start = Instant::now();
+            let result = sim.advance_to(target);
+            loop_time += start.elapsed();
+            match result {
+                Ok(steps) => particle_steps += steps as f64 * sim.n_fluid() as f64,
+                Err(e) => {
+                    stop = Some(e);
+                    break;
+                }
+            }
+        }
+        let start = Instant::now();
+        frames.write_frame(&sim)?;
+        if let Some(v) = vtk.as_mut() {
+            v.write_frame(&sim)?;
+        }
+        output_time += start.elapsed();
+        particle_sum += sim.n_fluid() as f64;
+        image_sum += sim.n_images() as f64;
+        progress.update(&sim, loop_time);
+    }
+    progress.finish();
+    let n_written = frames.frames();
+    let out_start = Instant::now();
+    frames.finish()?;
+    if let Some(v) = vtk {
+        v.finish(&opts.out)?;
+    }
+    output_time += out_start.elapsed();
+    let stats = sim.stats();
+    let info = RunInfo {
+        case: case.name.clone(),
+        kind: case.scene.kind().to_string(),
+        spacing: case.particles.spacing,
+        h: sim.scene().h,
+        fluid_particles: particle_sum / n_written.max(1) as f64,
+        image_particles: image_sum / n_written.max(1) as f64,
+        steps: stats.steps,
+        sim_time: sim.time(),
+        wall_s: loop_time.as_secs_f64(),
+        setup_s,
+        output_s: output_time.as_secs_f64(),
+        threads,
+        dt_min: if stats.steps > 0 { stats.dt_min } else { 0.0 },
+        dt_max: stats.dt_max,
+        rebuilds: stats.rebuilds,
+        frames: n_written,
+        finished: match &stop {
+            None => serde_json::Value::Bool(true),
+            Some(e) => serde_json::Value::String(e.to_string()),
+        },
+        particle_steps_per_s: particle_steps / loop_time.as_secs_f64().max(1e-9),
+        checkpoint: None,
+        version: env!("CARGO_PKG_VERSION").to_string(),
+        git_revision: GIT_REVISION.to_string(),
+        geometry,
+    };
+    write_run_info(&opts.out, &info)?;
+    Ok(match stop {
+        None => RunOutcome::Finished(info),
+        Some(e) => RunOutcome::Stopped(info, e),
+    })
+}
+
+fn write_run_info(dir: &Path, info: &RunInfo) -> Result<()> {
+    let text = serde_json::to_string_pretty(info)?;
+    crate::atomic::write(&dir.join("run.json"), text.as_bytes())
+}
+
+/// A progress bar on a terminal, a log line every 10 s otherwise.
+struct Progress {
+    bar: Option<ProgressBar>,
+    log: bool,
+    end: f64,
+    started: Instant,
+    last_log: std::cell::Cell<Instant>,
+    name: String,
+}
+
+impl Progress {
+    fn new(enabled: bool, end: f64, name: &str) -> Self {
+        let tty = std::io::stderr().is_terminal();
+        let bar = (enabled && tty).then(|| {
+            let bar = ProgressBar::new(1000);
+            bar.set_style(
+                ProgressStyle::with_template("{prefix} [{bar:30}] {msg} ETA {eta}")
+                    .expect("valid template")
+                    .progress_chars("=> "),
+            );
+            bar.set_prefix(name.to_string());
+            bar
+        });
+        Self {
+            bar,
+            log: enabled && !tty,
+            end,
+            started: Instant::now(),
+            last_log: std::cell::Cell::new(Instant::now()),
+            name: name.to_string(),
+        }
+    }
+
+    fn update(&self, sim: &Simulation, loop_time: Duration) {
+        let steps = sim.stats().steps;
+        let rate = steps as f64 / loop_time.as_secs_f64().max(1e-9);
+        let msg = format!(
+            "t = {:.3}/{:.3} s, {} particles, {:.0} steps/s",
+            sim.time(),
+            self.end,
+            sim.n_fluid(),
+            rate
+        );
+        if let Some(bar) = &self.bar {
+            bar.set_position((1000.0 * sim.time() / self.end) as u64);
+            bar.set_message(msg);
+        } else if self.log && self.last_log.get().elapsed() >= Duration::from_secs(10) {
+            self.last_log.set(Instant::now());
+            let elapsed = self.started.elapsed().as_secs_f64();
+            let eta = elapsed * (self.end - sim.time()) / sim.time().max(1e-12);
+            eprintln!("{}: {msg}, ETA {:.0} s", self.name, eta);
+        }
+    }
+
+    fn finish(&self) {
+        if let Some(bar) = &self.bar {
+            bar.finish();
+        }
+    }
+}
