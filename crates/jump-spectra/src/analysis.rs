@@ -26,7 +26,7 @@ pub const MIN_SAMPLES: usize = 4;
 /// What the caller chooses.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Options {
-    /// Samples with `t` below this are left out [s]. `None`: the input's
+    /// Samples with `t` below this are left out \[s\]. `None`: the input's
     /// `spin_up` key-value metadata if present, else 0.
     pub spin_up: Option<f64>,
     /// Taper applied before the FFT.
@@ -60,7 +60,7 @@ pub struct SeriesResult {
     pub key: SeriesKey,
     /// Samples kept after spin-up (before any resampling).
     pub samples: usize,
-    /// Time of the first and last sample kept [s].
+    /// Time of the first and last sample kept \[s\].
     pub t_range: (f64, f64),
     /// Whether the series was resampled onto a uniform grid.
     pub resampled: bool,

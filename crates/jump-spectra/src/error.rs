@@ -10,10 +10,10 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
     /// The input could not be opened at all.
-    #[error("{}: cannot open: {source}", path.display())]
+    #[error("{}: cannot open: {error}", path.display())]
     Open {
         path: PathBuf,
-        source: std::io::Error,
+        error: std::io::Error,
     },
 
     /// The input is not parquet, is truncated, or a page could not be decoded.

@@ -30,7 +30,7 @@
 
 use crate::spectrum::Spectrum;
 
-/// Half-width of the harmonic search window [bins].
+/// Half-width of the harmonic search window \[bins\].
 pub const HARMONIC_SEARCH_BINS: f64 = 1.5;
 
 /// A refined spectral peak.
@@ -38,9 +38,9 @@ pub const HARMONIC_SEARCH_BINS: f64 = 1.5;
 pub struct Peak {
     /// The bin with the largest amplitude.
     pub bin: usize,
-    /// Interpolated offset from that bin [bins], in `[-0.5, 0.5]`.
+    /// Interpolated offset from that bin \[bins\], in `[-0.5, 0.5]`.
     pub offset: f64,
-    /// `(bin + offset) df` [Hz].
+    /// `(bin + offset) df` \[Hz\].
     pub frequency: f64,
     /// Scalloping-corrected amplitude [signal units].
     pub amplitude: f64,

@@ -4,7 +4,7 @@
 //! correlations of the probe series of a hydraulic jump.
 //!
 //! Input: any `probes.parquet` long table with the columns `signal` utf8,
-//! `d` f64 (nullable), `t` f64 [s], `value` f64 (DESIGN.md, "File
+//! `d` f64 (nullable), `t` f64 \[s\], `value` f64 (DESIGN.md, "File
 //! contracts"), written by jump-probe or by hand from laboratory data. A
 //! series is one `(signal, d)`; signals it does not know are analysed like
 //! the others, only the categorical `jump_type` is skipped.

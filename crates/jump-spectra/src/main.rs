@@ -11,8 +11,8 @@ use jump_spectra::{run, Options, Window};
 /// correlations of hydraulic-jump probe series.
 ///
 /// Reads a probes.parquet long table (columns signal utf8, d f64 nullable,
-/// t f64 [s], value f64), analyses every (signal, d) series except
-/// jump_type, and writes DIR/spectra.parquet (signal, d, f [Hz], amplitude)
+/// t f64 in s, value f64), analyses every (signal, d) series except
+/// jump_type, and writes DIR/spectra.parquet (signal, d, f in Hz, amplitude)
 /// and DIR/stats.parquet (quantity, signal, d, value) with quantities
 /// peak_f, A1, A2/A1, A3/A1, mean, rms per series and r(p,u), r(p,v),
 /// r(u,v) (signal "p,u", "p,v", "u,v") per station with p, u and v.
@@ -96,13 +96,13 @@ fn real_main(cli: &Cli) -> Result<()> {
             (h.fundamental.frequency, h.fundamental.amplitude)
         });
         println!(
-            "  {}: {} samples, T = {:.6} s, df = {:.6} Hz, peak_f = {:.6} Hz, A1 = {:.6e}",
+            "  {}: {} samples, T = {} s, df = {} Hz, peak_f = {} Hz, A1 = {}",
             s.key,
             s.spectrum.n,
-            s.spectrum.n as f64 * s.spectrum.dt,
-            s.spectrum.df,
-            peak_f,
-            a1
+            sig(s.spectrum.n as f64 * s.spectrum.dt),
+            sig(s.spectrum.df),
+            sig(peak_f),
+            sig(a1)
         );
     }
     for c in &a.correlations {
@@ -122,4 +122,17 @@ fn real_main(cli: &Cli) -> Result<()> {
         report.outputs.stats.display()
     );
     Ok(())
+}
+
+/// `x` with six significant digits, without an exponent for ordinary sizes.
+fn sig(x: f64) -> String {
+    if !x.is_finite() || x == 0.0 {
+        return format!("{x}");
+    }
+    let magnitude = x.abs().log10().floor();
+    if !(-4.0..9.0).contains(&magnitude) {
+        return format!("{x:.5e}");
+    }
+    let decimals = (5.0 - magnitude).max(0.0) as usize;
+    format!("{x:.decimals$}")
 }

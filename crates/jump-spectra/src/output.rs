@@ -1,7 +1,7 @@
 //! Writing `spectra.parquet` and `stats.parquet`.
 //!
 //! Both are long tables (DESIGN.md, "File contracts"):
-//! - `spectra.parquet`: `signal` utf8, `d` f64 nullable [m], `f` f64 [Hz],
+//! - `spectra.parquet`: `signal` utf8, `d` f64 nullable \[m\], `f` f64 \[Hz\],
 //!   `amplitude` f64 [signal units, single-sided]; sorted by signal, `d`
 //!   (null first), `f`.
 //! - `stats.parquet`: `quantity` utf8, `signal` utf8, `d` f64 nullable,

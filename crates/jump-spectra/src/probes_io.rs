@@ -1,7 +1,7 @@
 //! Reading and validating a `probes.parquet` long table.
 //!
 //! The contract (DESIGN.md, "File contracts") is four columns:
-//! `signal` utf8, `d` f64 nullable, `t` f64 [s], `value` f64. A series is
+//! `signal` utf8, `d` f64 nullable, `t` f64 \[s\], `value` f64. A series is
 //! identified by `(signal, d)`. Other columns are ignored, so a file written
 //! by hand from laboratory data with extra columns is accepted.
 //!
@@ -34,11 +34,11 @@ use parquet::arrow::ProjectionMask;
 
 use crate::error::{one_line, Error, Result};
 
-/// Name of the key-value metadata entry that carries the spin-up [s].
+/// Name of the key-value metadata entry that carries the spin-up \[s\].
 pub const SPIN_UP_KEY: &str = "spin_up";
 
 /// Identifies one series of the long table: a signal name and, where it
-/// applies, the distance `d` [m] downstream of the time-averaged toe.
+/// applies, the distance `d` \[m\] downstream of the time-averaged toe.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SeriesKey {
     pub signal: String,
@@ -94,7 +94,7 @@ pub(crate) fn cmp_opt_f64(a: Option<f64>, b: Option<f64>) -> Ordering {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Series {
     pub key: SeriesKey,
-    /// Sample times [s], strictly increasing.
+    /// Sample times \[s\], strictly increasing.
     pub t: Vec<f64>,
     /// Sample values [signal units], same length as `t`.
     pub value: Vec<f64>,
@@ -195,9 +195,9 @@ pub fn read_probes(path: &Path) -> Result<Probes> {
         message: one_line(e),
     };
 
-    let file = File::open(path).map_err(|source| Error::Open {
+    let file = File::open(path).map_err(|error| Error::Open {
         path: path.to_path_buf(),
-        source,
+        error,
     })?;
     let builder = ParquetRecordBatchReaderBuilder::try_new(file).map_err(|e| not_parquet(&e))?;
 

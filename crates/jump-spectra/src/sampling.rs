@@ -14,15 +14,15 @@ pub const UNIFORM_TOLERANCE: f64 = 1e-6;
 /// A series on a uniform grid.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Uniform {
-    /// Time of the first sample [s].
+    /// Time of the first sample \[s\].
     pub t0: f64,
-    /// Sample spacing [s].
+    /// Sample spacing \[s\].
     pub dt: f64,
     /// The samples.
     pub value: Vec<f64>,
     /// Whether the input had to be resampled.
     pub resampled: bool,
-    /// Smallest and largest spacing of the input [s].
+    /// Smallest and largest spacing of the input \[s\].
     pub spacing_range: (f64, f64),
 }
 

@@ -103,9 +103,9 @@ impl Window {
 pub struct Spectrum {
     /// Number of time samples it was computed from.
     pub n: usize,
-    /// Sample spacing [s].
+    /// Sample spacing \[s\].
     pub dt: f64,
-    /// Resolution `1 / (n dt)` [Hz].
+    /// Resolution `1 / (n dt)` \[Hz\].
     pub df: f64,
     /// Window that was applied.
     pub window: Window,
@@ -114,7 +114,7 @@ pub struct Spectrum {
 }
 
 impl Spectrum {
-    /// Frequency of bin `k` [Hz].
+    /// Frequency of bin `k` \[Hz\].
     pub fn frequency(&self, k: usize) -> f64 {
         k as f64 * self.df
     }
