@@ -10,9 +10,7 @@ use serde_json::json;
 use crate::correlation::{align, pearson};
 use crate::error::{Error, Result};
 use crate::harmonics::{harmonics, Harmonics};
-use crate::output::{
-    sort_spectra, sort_stats, write_outputs, OutputPaths, Quantity, SpectrumRow, StatRow,
-};
+use crate::output::{sort_spectra, sort_stats, write_outputs, OutputPaths, Quantity, SpectrumRow, StatRow};
 use crate::probes_io::{read_probes, Probes, Series, SeriesKey};
 use crate::sampling::make_uniform;
 use crate::spectrum::{amplitude_spectrum, mean, rms_about_mean, Spectrum, Window};
@@ -333,12 +331,7 @@ impl Analysis {
                 })
             };
             let (peak_f, a1, r2, r3) = match &s.harmonics {
-                Some(h) => (
-                    h.fundamental.frequency,
-                    h.fundamental.amplitude,
-                    h.ratio2(),
-                    h.ratio3(),
-                ),
+                Some(h) => (h.fundamental.frequency, h.fundamental.amplitude, h.ratio2(), h.ratio3()),
                 None => (f64::NAN, 0.0, f64::NAN, f64::NAN),
             };
             push(Quantity::PeakF, peak_f);
@@ -448,21 +441,11 @@ mod tests {
             let w = (2.0 * PI * 0.25 * t).sin();
             let w2 = (2.0 * PI * 0.5 * t + 0.3).sin();
             let w3 = (2.0 * PI * 0.75 * t + 1.1).sin();
-            rows.push(Row::new(
-                "eta_up",
-                None,
-                t,
-                0.2 + 0.01 * w + 0.002 * w2 + spin,
-            ));
+            rows.push(Row::new("eta_up", None, t, 0.2 + 0.01 * w + 0.002 * w2 + spin));
             rows.push(Row::new("jump_type", None, t, 1.0));
             for d in [0.07, 0.2] {
                 let noise = (t * 37.0 + d).sin() * (t * 11.0).cos();
-                rows.push(Row::new(
-                    "p",
-                    Some(d),
-                    t,
-                    1000.0 + 50.0 * w + 5.0 * w3 + spin,
-                ));
+                rows.push(Row::new("p", Some(d), t, 1000.0 + 50.0 * w + 5.0 * w3 + spin));
                 rows.push(Row::new("u", Some(d), t, 0.5 - 0.1 * w + 0.001 * noise));
                 rows.push(Row::new("v", Some(d), t, 0.02 * w + 0.02 * noise));
             }
@@ -479,11 +462,7 @@ mod tests {
         let report = run(&input, &out, &Options::default()).unwrap();
         assert_eq!(report.analysis.spin_up, 5.0);
         assert_eq!(report.analysis.spin_up_source, SpinUpSource::Metadata);
-        assert!(
-            report.analysis.notes.is_empty(),
-            "{:?}",
-            report.analysis.notes
-        );
+        assert!(report.analysis.notes.is_empty(), "{:?}", report.analysis.notes);
 
         // Spectra: 3 p/u/v x 2 stations + eta_up, 60 s at 20 Hz -> 601 bins each.
         let spectra = read_spectra(&out.join(SPECTRA_FILE));
@@ -519,19 +498,14 @@ mod tests {
         assert!((get("A1", "eta_up", None) - 0.01).abs() < 1e-9);
         assert!((get("A2/A1", "eta_up", None) - 0.2).abs() < 1e-6);
         assert!((get("mean", "eta_up", None) - 0.2).abs() < 1e-9);
-        assert!(
-            (get("rms", "eta_up", None) - (0.01f64.powi(2) / 2.0 + 0.002f64.powi(2) / 2.0).sqrt())
-                .abs()
-                < 1e-9
-        );
+        assert!((get("rms", "eta_up", None) - (0.01f64.powi(2) / 2.0 + 0.002f64.powi(2) / 2.0).sqrt()).abs() < 1e-9);
         assert!((get("A3/A1", "p", Some(0.07)) - 0.1).abs() < 1e-6);
         assert!(get("r(p,u)", "p,u", Some(0.07)) < -0.99);
         assert!(get("r(p,v)", "p,v", Some(0.2)) > 0.5);
         assert!(get("r(u,v)", "u,v", Some(0.2)) < -0.5);
         // 7 series x 6 quantities + 2 stations x 3 r.
         assert_eq!(stats.rows.len(), 7 * 6 + 2 * 3);
-        let order: Vec<(&str, Option<f64>)> =
-            stats.rows.iter().map(|r| (r.1.as_str(), r.2)).collect();
+        let order: Vec<(&str, Option<f64>)> = stats.rows.iter().map(|r| (r.1.as_str(), r.2)).collect();
         let mut sorted = order.clone();
         sorted.sort_by(|a, b| a.0.cmp(b.0).then(crate::probes_io::cmp_opt_f64(a.1, b.1)));
         assert_eq!(order, sorted);
@@ -565,10 +539,7 @@ mod tests {
             spin_up: Some(-1.0),
             window: Window::Hann,
         };
-        assert!(matches!(
-            analyse(&probes, &options),
-            Err(Error::InvalidOption(_))
-        ));
+        assert!(matches!(analyse(&probes, &options), Err(Error::InvalidOption(_))));
 
         let options = Options {
             spin_up: Some(0.0),
@@ -607,9 +578,7 @@ mod tests {
 
     #[test]
     fn only_jump_type_is_refused() {
-        let rows: Vec<Row> = (0..10)
-            .map(|i| Row::new("jump_type", None, i as f64, 0.0))
-            .collect();
+        let rows: Vec<Row> = (0..10).map(|i| Row::new("jump_type", None, i as f64, 0.0)).collect();
         let dir = tempfile::tempdir().unwrap();
         let input = dir.path().join("probes.parquet");
         write_probes(&input, &rows, &[]);
@@ -626,9 +595,7 @@ mod tests {
 
     #[test]
     fn constant_series_gives_nan_peak_and_note() {
-        let rows: Vec<Row> = (0..32)
-            .map(|i| Row::new("toe_x", None, i as f64, 3.0))
-            .collect();
+        let rows: Vec<Row> = (0..32).map(|i| Row::new("toe_x", None, i as f64, 3.0)).collect();
         let dir = tempfile::tempdir().unwrap();
         let input = dir.path().join("probes.parquet");
         write_probes(&input, &rows, &[]);

@@ -110,9 +110,7 @@ mod tests {
 
     #[test]
     fn exact_linear_relations() {
-        let x: Vec<f64> = (0..50)
-            .map(|i| (i as f64 * 0.3).sin() + 0.01 * i as f64)
-            .collect();
+        let x: Vec<f64> = (0..50).map(|i| (i as f64 * 0.3).sin() + 0.01 * i as f64).collect();
         let up: Vec<f64> = x.iter().map(|v| 3.0 * v + 1.0).collect();
         let down: Vec<f64> = x.iter().map(|v| -0.5 * v + 7.0).collect();
         assert!((pearson(&x, &up).unwrap() - 1.0).abs() < 1e-12);
@@ -125,16 +123,8 @@ mod tests {
         let base = noise(1, n);
         let other = noise(2, n);
         let small = noise(3, n);
-        let corr: Vec<f64> = base
-            .iter()
-            .zip(&small)
-            .map(|(a, e)| 2.0 * a + 0.05 * e)
-            .collect();
-        let anti: Vec<f64> = base
-            .iter()
-            .zip(&small)
-            .map(|(a, e)| -a + 0.05 * e)
-            .collect();
+        let corr: Vec<f64> = base.iter().zip(&small).map(|(a, e)| 2.0 * a + 0.05 * e).collect();
+        let anti: Vec<f64> = base.iter().zip(&small).map(|(a, e)| -a + 0.05 * e).collect();
         let r_c = pearson(&base, &corr).unwrap();
         let r_a = pearson(&base, &anti).unwrap();
         let r_i = pearson(&base, &other).unwrap();

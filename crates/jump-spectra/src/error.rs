@@ -11,10 +11,7 @@ use std::path::PathBuf;
 pub enum Error {
     /// The input could not be opened at all.
     #[error("{}: cannot open: {error}", path.display())]
-    Open {
-        path: PathBuf,
-        error: std::io::Error,
-    },
+    Open { path: PathBuf, error: std::io::Error },
 
     /// The input is not parquet, is truncated, or a page could not be decoded.
     #[error("{}: not a readable parquet file: {message}", path.display())]
@@ -89,9 +86,5 @@ pub type Result<T, E = Error> = std::result::Result<T, E>;
 
 /// Collapses a (possibly multi-line) message from a dependency to one line.
 pub(crate) fn one_line(message: impl std::fmt::Display) -> String {
-    message
-        .to_string()
-        .split_whitespace()
-        .collect::<Vec<_>>()
-        .join(" ")
+    message.to_string().split_whitespace().collect::<Vec<_>>().join(" ")
 }

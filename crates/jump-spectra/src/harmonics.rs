@@ -113,9 +113,7 @@ pub fn dominant_peak(spectrum: &Spectrum) -> Option<Peak> {
 pub fn harmonic_peak(spectrum: &Spectrum, fundamental_hz: f64, h: u32) -> Option<Peak> {
     let centre = f64::from(h) * fundamental_hz / spectrum.df;
     let lo = (centre - HARMONIC_SEARCH_BINS).ceil().max(1.0);
-    let hi = (centre + HARMONIC_SEARCH_BINS)
-        .floor()
-        .min(spectrum.len() as f64 - 1.0);
+    let hi = (centre + HARMONIC_SEARCH_BINS).floor().min(spectrum.len() as f64 - 1.0);
     if hi < lo {
         return None;
     }
@@ -178,21 +176,13 @@ mod tests {
     fn sum_of_sines_recovers_frequencies_and_amplitudes() {
         // 200 s at 20 Hz: df = 0.005 Hz; none of the frequencies is on a bin.
         let (n, dt) = (4000, 0.05);
-        let parts = [
-            (0.1013, 0.05, 0.3),
-            (0.3702, 0.02, 1.1),
-            (1.2334, 0.01, 2.0),
-        ];
+        let parts = [(0.1013, 0.05, 0.3), (0.3702, 0.02, 1.1), (1.2334, 0.01, 2.0)];
         let x = waves(n, dt, &parts);
         let s = amplitude_spectrum(&x, dt, Window::Hann);
         for &(f, a, _) in &parts {
             let p = peak_near(&s, f);
             assert!((p.frequency - f).abs() < s.df, "f {f}: got {}", p.frequency);
-            assert!(
-                (p.amplitude - a).abs() < 0.02 * a,
-                "A {a}: got {}",
-                p.amplitude
-            );
+            assert!((p.amplitude - a).abs() < 0.02 * a, "A {a}: got {}", p.amplitude);
         }
         let dominant = dominant_peak(&s).unwrap();
         assert!((dominant.frequency - 0.1013).abs() < 0.1 * s.df);
@@ -219,29 +209,13 @@ mod tests {
         let (n, dt) = (6000, 0.05);
         for &(r2, r3) in &[(0.18, 0.35), (0.017, 0.25), (0.105, 0.12)] {
             let (f, a1) = (0.1037, 0.04);
-            let x = waves(
-                n,
-                dt,
-                &[
-                    (f, a1, 0.0),
-                    (2.0 * f, r2 * a1, 0.7),
-                    (3.0 * f, r3 * a1, 1.9),
-                ],
-            );
+            let x = waves(n, dt, &[(f, a1, 0.0), (2.0 * f, r2 * a1, 0.7), (3.0 * f, r3 * a1, 1.9)]);
             let s = amplitude_spectrum(&x, dt, Window::Hann);
             let h = harmonics(&s).unwrap();
             assert!((h.fundamental.frequency - f).abs() < s.df);
             assert!((h.fundamental.amplitude - a1).abs() < 0.02 * a1);
-            assert!(
-                (h.ratio2() - r2).abs() < 0.02 * r2,
-                "A2/A1 {r2}: {}",
-                h.ratio2()
-            );
-            assert!(
-                (h.ratio3() - r3).abs() < 0.02 * r3,
-                "A3/A1 {r3}: {}",
-                h.ratio3()
-            );
+            assert!((h.ratio2() - r2).abs() < 0.02 * r2, "A2/A1 {r2}: {}", h.ratio2());
+            assert!((h.ratio3() - r3).abs() < 0.02 * r3, "A3/A1 {r3}: {}", h.ratio3());
             assert!(!h.overlaps_fundamental(&s));
         }
     }

@@ -44,9 +44,7 @@ pub mod probes_io;
 pub mod sampling;
 pub mod spectrum;
 
-pub use analysis::{
-    analyse, run, Analysis, CorrelationResult, Options, Report, SeriesResult, SpinUpSource,
-};
+pub use analysis::{analyse, run, Analysis, CorrelationResult, Options, Report, SeriesResult, SpinUpSource};
 pub use correlation::pearson;
 pub use error::{Error, Result};
 pub use harmonics::{Harmonics, Peak};

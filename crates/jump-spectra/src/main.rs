@@ -92,9 +92,9 @@ fn real_main(cli: &Cli) -> Result<()> {
         a.window.name()
     );
     for s in &a.series {
-        let (peak_f, a1) = s.harmonics.map_or((f64::NAN, 0.0), |h| {
-            (h.fundamental.frequency, h.fundamental.amplitude)
-        });
+        let (peak_f, a1) = s
+            .harmonics
+            .map_or((f64::NAN, 0.0), |h| (h.fundamental.frequency, h.fundamental.amplitude));
         println!(
             "  {}: {} samples, T = {} s, df = {} Hz, peak_f = {} Hz, A1 = {}",
             s.key,

@@ -125,14 +125,10 @@ pub fn spectra_batch(rows: &[SpectrumRow]) -> RecordBatch {
         Field::new("amplitude", DataType::Float64, false),
     ]);
     let columns: Vec<ArrayRef> = vec![
-        Arc::new(StringArray::from_iter_values(
-            rows.iter().map(|r| &r.signal),
-        )),
+        Arc::new(StringArray::from_iter_values(rows.iter().map(|r| &r.signal))),
         Arc::new(Float64Array::from_iter(rows.iter().map(|r| r.d))),
         Arc::new(Float64Array::from_iter_values(rows.iter().map(|r| r.f))),
-        Arc::new(Float64Array::from_iter_values(
-            rows.iter().map(|r| r.amplitude),
-        )),
+        Arc::new(Float64Array::from_iter_values(rows.iter().map(|r| r.amplitude))),
     ];
     RecordBatch::try_new(Arc::new(schema), columns).expect("spectra columns match schema")
 }
@@ -146,12 +142,8 @@ pub fn stats_batch(rows: &[StatRow]) -> RecordBatch {
         Field::new("value", DataType::Float64, false),
     ]);
     let columns: Vec<ArrayRef> = vec![
-        Arc::new(StringArray::from_iter_values(
-            rows.iter().map(|r| r.quantity.as_str()),
-        )),
-        Arc::new(StringArray::from_iter_values(
-            rows.iter().map(|r| &r.signal),
-        )),
+        Arc::new(StringArray::from_iter_values(rows.iter().map(|r| r.quantity.as_str()))),
+        Arc::new(StringArray::from_iter_values(rows.iter().map(|r| &r.signal))),
         Arc::new(Float64Array::from_iter(rows.iter().map(|r| r.d))),
         Arc::new(Float64Array::from_iter_values(rows.iter().map(|r| r.value))),
     ];
@@ -182,12 +174,7 @@ fn write_error(path: &Path, e: impl std::fmt::Display) -> Error {
 }
 
 /// Writes `batch` to `dir/.name.tmp`, synced to disk.
-fn stage(
-    dir: &Path,
-    name: &str,
-    batch: &RecordBatch,
-    metadata: &[(String, String)],
-) -> Result<Staged> {
+fn stage(dir: &Path, name: &str, batch: &RecordBatch, metadata: &[(String, String)]) -> Result<Staged> {
     let staged = Staged {
         tmp: dir.join(format!(".{name}.tmp")),
         dest: dir.join(name),
@@ -203,14 +190,10 @@ fn stage(
                 .collect(),
         ))
         .build();
-    let mut writer = ArrowWriter::try_new(file, batch.schema(), Some(props))
-        .map_err(|e| write_error(&staged.tmp, e))?;
-    writer
-        .write(batch)
-        .map_err(|e| write_error(&staged.tmp, e))?;
-    let file = writer
-        .into_inner()
-        .map_err(|e| write_error(&staged.tmp, e))?;
+    let mut writer =
+        ArrowWriter::try_new(file, batch.schema(), Some(props)).map_err(|e| write_error(&staged.tmp, e))?;
+    writer.write(batch).map_err(|e| write_error(&staged.tmp, e))?;
+    let file = writer.into_inner().map_err(|e| write_error(&staged.tmp, e))?;
     file.sync_all().map_err(|e| write_error(&staged.tmp, e))?;
     Ok(staged)
 }

@@ -207,13 +207,11 @@ pub fn read_probes(path: &Path) -> Result<Probes> {
     let schema = builder.schema().clone();
     let mut roots = Vec::with_capacity(COLUMNS.len());
     for (name, kind) in COLUMNS {
-        let (index, field) = schema
-            .column_with_name(name)
-            .ok_or_else(|| Error::MissingColumn {
-                path: path.to_path_buf(),
-                column: name,
-                expected: kind.expected(),
-            })?;
+        let (index, field) = schema.column_with_name(name).ok_or_else(|| Error::MissingColumn {
+            path: path.to_path_buf(),
+            column: name,
+            expected: kind.expected(),
+        })?;
         if !kind.accepts(field.data_type()) {
             return Err(Error::ColumnType {
                 path: path.to_path_buf(),
@@ -225,10 +223,7 @@ pub fn read_probes(path: &Path) -> Result<Probes> {
         roots.push(index);
     }
     let mask = ProjectionMask::roots(builder.parquet_schema(), roots);
-    let reader = builder
-        .with_projection(mask)
-        .build()
-        .map_err(|e| not_parquet(&e))?;
+    let reader = builder.with_projection(mask).build().map_err(|e| not_parquet(&e))?;
 
     let mut groups: BTreeMap<SeriesKey, Vec<(f64, f64)>> = BTreeMap::new();
     let mut row0 = 0usize;
@@ -236,13 +231,11 @@ pub fn read_probes(path: &Path) -> Result<Probes> {
     for batch in reader {
         let batch = batch.map_err(|e| not_parquet(&e))?;
         let column = |name: &'static str, kind: Kind| -> Result<ArrayRef> {
-            let array = batch
-                .column_by_name(name)
-                .ok_or_else(|| Error::MissingColumn {
-                    path: path.to_path_buf(),
-                    column: name,
-                    expected: kind.expected(),
-                })?;
+            let array = batch.column_by_name(name).ok_or_else(|| Error::MissingColumn {
+                path: path.to_path_buf(),
+                column: name,
+                expected: kind.expected(),
+            })?;
             cast(array, &kind.target()).map_err(|e| Error::ColumnType {
                 path: path.to_path_buf(),
                 column: name,
@@ -254,22 +247,10 @@ pub fn read_probes(path: &Path) -> Result<Probes> {
         let d = column("d", Kind::Number)?;
         let t = column("t", Kind::Number)?;
         let value = column("value", Kind::Number)?;
-        let signal = signal
-            .as_any()
-            .downcast_ref::<StringArray>()
-            .expect("cast to Utf8");
-        let d = d
-            .as_any()
-            .downcast_ref::<Float64Array>()
-            .expect("cast to Float64");
-        let t = t
-            .as_any()
-            .downcast_ref::<Float64Array>()
-            .expect("cast to Float64");
-        let value = value
-            .as_any()
-            .downcast_ref::<Float64Array>()
-            .expect("cast to Float64");
+        let signal = signal.as_any().downcast_ref::<StringArray>().expect("cast to Utf8");
+        let d = d.as_any().downcast_ref::<Float64Array>().expect("cast to Float64");
+        let t = t.as_any().downcast_ref::<Float64Array>().expect("cast to Float64");
+        let value = value.as_any().downcast_ref::<Float64Array>().expect("cast to Float64");
 
         for i in 0..batch.num_rows() {
             let row = row0 + i;
@@ -387,12 +368,7 @@ mod tests {
         let keys: Vec<String> = probes.series.iter().map(|s| s.key.to_string()).collect();
         assert_eq!(
             keys,
-            [
-                "`p` (no d)",
-                "`p` at d = 0 m",
-                "`p` at d = 0.07 m",
-                "`toe_x` (no d)"
-            ]
+            ["`p` (no d)", "`p` at d = 0 m", "`p` at d = 0.07 m", "`toe_x` (no d)"]
         );
         let p = probes.get("p", Some(0.07)).unwrap();
         assert_eq!(p.t, [0.0, 0.1]);
@@ -421,13 +397,7 @@ mod tests {
         );
         let err = read_probes(&path).unwrap_err();
         let msg = err.to_string();
-        assert!(matches!(
-            err,
-            Error::MissingColumn {
-                column: "value",
-                ..
-            }
-        ));
+        assert!(matches!(err, Error::MissingColumn { column: "value", .. }));
         assert!(msg.contains("`value`"), "{msg}");
         assert!(msg.contains("probes.parquet"), "{msg}");
         assert!(!msg.contains('\n'));
@@ -455,10 +425,7 @@ mod tests {
         );
         let err = read_probes(&path).unwrap_err();
         let msg = err.to_string();
-        assert!(
-            matches!(err, Error::ColumnType { column: "t", .. }),
-            "{msg}"
-        );
+        assert!(matches!(err, Error::ColumnType { column: "t", .. }), "{msg}");
         assert!(msg.contains("`t`") && msg.contains("Utf8"), "{msg}");
     }
 
@@ -508,11 +475,7 @@ mod tests {
                 Arc::new(Float64Array::from(vec![Some(1.0), None, Some(f64::NAN)])),
             ]
         };
-        write_batch(
-            &path,
-            schema.clone(),
-            columns(vec![Some(0.0), Some(1.0), Some(2.0)]),
-        );
+        write_batch(&path, schema.clone(), columns(vec![Some(0.0), Some(1.0), Some(2.0)]));
         let probes = read_probes(&path).unwrap();
         assert_eq!(probes.dropped_values, 2);
         assert_eq!(probes.get("v", None).unwrap().t, [0.0]);
@@ -530,10 +493,7 @@ mod tests {
         r.push(Row::new("p", Some(0.07), 0.1, 9.0));
         write_probes(&path, &r, &[]);
         let msg = read_probes(&path).unwrap_err().to_string();
-        assert!(
-            msg.contains("0.07") && msg.contains("more than once"),
-            "{msg}"
-        );
+        assert!(msg.contains("0.07") && msg.contains("more than once"), "{msg}");
     }
 
     #[test]

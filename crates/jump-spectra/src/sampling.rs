@@ -46,11 +46,8 @@ pub fn make_uniform(t: &[f64], v: &[f64]) -> Uniform {
     let (lo, hi) = t
         .windows(2)
         .map(|w| w[1] - w[0])
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), d| {
-            (lo.min(d), hi.max(d))
-        });
-    let uniform =
-        (hi - dt).abs() <= UNIFORM_TOLERANCE * dt && (dt - lo).abs() <= UNIFORM_TOLERANCE * dt;
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), d| (lo.min(d), hi.max(d)));
+    let uniform = (hi - dt).abs() <= UNIFORM_TOLERANCE * dt && (dt - lo).abs() <= UNIFORM_TOLERANCE * dt;
     if uniform {
         // The mean spacing is the better estimate of a uniform rate: it does
         // not carry the rounding of one difference.

@@ -215,9 +215,7 @@ mod tests {
     fn nyquist_and_dc_are_not_doubled() {
         let n = 64;
         // cos(pi n) alternates +-A: all of it sits in the Nyquist bin.
-        let x: Vec<f64> = (0..n)
-            .map(|i| 2.0 + if i % 2 == 0 { 0.7 } else { -0.7 })
-            .collect();
+        let x: Vec<f64> = (0..n).map(|i| 2.0 + if i % 2 == 0 { 0.7 } else { -0.7 }).collect();
         for window in [Window::Hann, Window::Rectangular] {
             let s = amplitude_spectrum(&x, 1.0, window);
             assert!((s.amplitude[n / 2] - 0.7).abs() < 1e-12, "{window:?}");
@@ -225,11 +223,7 @@ mod tests {
             assert!(s.amplitude[0].abs() < 1e-12, "{window:?}");
         }
         // Odd n has no Nyquist bin: the last bin is an ordinary folded one.
-        let s = amplitude_spectrum(
-            &sine(63, 1.0, 31.0 / 63.0, 1.0, 0.0),
-            1.0,
-            Window::Rectangular,
-        );
+        let s = amplitude_spectrum(&sine(63, 1.0, 31.0 / 63.0, 1.0, 0.0), 1.0, Window::Rectangular);
         assert_eq!(s.len(), 32);
         assert!((s.amplitude[31] - 1.0).abs() < 1e-9);
     }
@@ -249,11 +243,7 @@ mod tests {
         for window in [Window::Hann, Window::Rectangular] {
             let s = amplitude_spectrum(&sine(n, dt, 40.5 * df, 1.0, 0.0), dt, window);
             let r = window.response(n, 0.5);
-            assert!(
-                (s.amplitude[40] - r).abs() < 5e-3,
-                "{window:?}: {}",
-                s.amplitude[40]
-            );
+            assert!((s.amplitude[40] - r).abs() < 5e-3, "{window:?}: {}", s.amplitude[40]);
         }
         // Textbook scalloping losses: 1.42 dB (Hann) and 3.92 dB (rectangular).
         assert!((Window::Hann.response(n, 0.5) - 0.8488).abs() < 1e-3);

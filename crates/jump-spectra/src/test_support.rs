@@ -32,12 +32,7 @@ impl Row {
 }
 
 /// Writes one batch with the given schema and key-value metadata.
-pub fn write_batch_with_metadata(
-    path: &Path,
-    schema: Schema,
-    columns: Vec<ArrayRef>,
-    metadata: &[(&str, &str)],
-) {
+pub fn write_batch_with_metadata(path: &Path, schema: Schema, columns: Vec<ArrayRef>, metadata: &[(&str, &str)]) {
     let batch = RecordBatch::try_new(Arc::new(schema), columns).unwrap();
     let props = WriterProperties::builder()
         .set_key_value_metadata(Some(
@@ -47,8 +42,7 @@ pub fn write_batch_with_metadata(
                 .collect(),
         ))
         .build();
-    let mut w =
-        ArrowWriter::try_new(File::create(path).unwrap(), batch.schema(), Some(props)).unwrap();
+    let mut w = ArrowWriter::try_new(File::create(path).unwrap(), batch.schema(), Some(props)).unwrap();
     w.write(&batch).unwrap();
     w.close().unwrap();
 }
@@ -67,9 +61,7 @@ pub fn write_probes(path: &Path, rows: &[Row], metadata: &[(&str, &str)]) {
         Field::new("value", DataType::Float64, false),
     ]);
     let columns: Vec<ArrayRef> = vec![
-        Arc::new(StringArray::from_iter_values(
-            rows.iter().map(|r| &r.signal),
-        )),
+        Arc::new(StringArray::from_iter_values(rows.iter().map(|r| &r.signal))),
         Arc::new(Float64Array::from_iter(rows.iter().map(|r| r.d))),
         Arc::new(Float64Array::from_iter_values(rows.iter().map(|r| r.t))),
         Arc::new(Float64Array::from_iter_values(rows.iter().map(|r| r.value))),
@@ -106,9 +98,7 @@ fn strings(b: &RecordBatch, name: &str) -> Vec<String> {
 fn floats(b: &RecordBatch, name: &str) -> Vec<Option<f64>> {
     let a = b.column_by_name(name).unwrap();
     let a = a.as_any().downcast_ref::<Float64Array>().unwrap();
-    (0..a.len())
-        .map(|i| (!a.is_null(i)).then(|| a.value(i)))
-        .collect()
+    (0..a.len()).map(|i| (!a.is_null(i)).then(|| a.value(i))).collect()
 }
 
 /// `spectra.parquet` rows as (signal, d, f, amplitude).

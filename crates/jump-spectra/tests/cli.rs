@@ -32,8 +32,7 @@ fn write(path: &Path, schema: Schema, columns: Vec<ArrayRef>, metadata: &[(&str,
                 .collect(),
         ))
         .build();
-    let mut w =
-        ArrowWriter::try_new(File::create(path).unwrap(), batch.schema(), Some(props)).unwrap();
+    let mut w = ArrowWriter::try_new(File::create(path).unwrap(), batch.schema(), Some(props)).unwrap();
     w.write(&batch).unwrap();
     w.close().unwrap();
 }
@@ -55,30 +54,12 @@ fn write_probes(path: &Path, jitter: bool) {
             ti += 0.013;
         }
         let phase = 2.0 * PI * 0.1 * ti;
-        let eta = 0.3
-            + 0.02 * phase.sin()
-            + 0.0036 * (2.0 * phase + 0.4).sin()
-            + 0.007 * (3.0 * phase + 1.0).sin();
+        let eta = 0.3 + 0.02 * phase.sin() + 0.0036 * (2.0 * phase + 0.4).sin() + 0.007 * (3.0 * phase + 1.0).sin();
         push("eta_up", None, ti, eta);
-        push(
-            "jump_type",
-            None,
-            ti,
-            if phase.sin() > 0.0 { 1.0 } else { 2.0 },
-        );
+        push("jump_type", None, ti, if phase.sin() > 0.0 { 1.0 } else { 2.0 });
         let noise = (ti * 13.7).sin() * (ti * 3.1).cos();
-        push(
-            "p",
-            Some(0.07),
-            ti,
-            500.0 + 40.0 * phase.sin() + 4.0 * noise,
-        );
-        push(
-            "u",
-            Some(0.07),
-            ti,
-            0.4 - 0.05 * phase.sin() + 0.005 * noise,
-        );
+        push("p", Some(0.07), ti, 500.0 + 40.0 * phase.sin() + 4.0 * noise);
+        push("u", Some(0.07), ti, 0.4 - 0.05 * phase.sin() + 0.005 * noise);
         push("v", Some(0.07), ti, 0.01 * (ti * 5.3).sin());
     }
     let schema = Schema::new(vec![
@@ -96,10 +77,7 @@ fn write_probes(path: &Path, jitter: bool) {
     write(path, schema, columns, &[("spin_up", "10")]);
 }
 
-type StatsTable = (
-    Vec<(String, String, Option<f64>, f64)>,
-    HashMap<String, String>,
-);
+type StatsTable = (Vec<(String, String, Option<f64>, f64)>, HashMap<String, String>);
 
 fn read_stats(path: &Path) -> StatsTable {
     let builder = ParquetRecordBatchReaderBuilder::try_new(File::open(path).unwrap()).unwrap();
@@ -135,12 +113,7 @@ fn read_stats(path: &Path) -> StatsTable {
         let (q, sig, d, v) = (s("quantity"), s("signal"), f("d"), f("value"));
         for i in 0..batch.num_rows() {
             let di = (!d.is_null(i)).then(|| d.value(i));
-            rows.push((
-                q.value(i).to_string(),
-                sig.value(i).to_string(),
-                di,
-                v.value(i),
-            ));
+            rows.push((q.value(i).to_string(), sig.value(i).to_string(), di, v.value(i)));
         }
     }
     (rows, metadata)
@@ -197,10 +170,7 @@ fn analyses_a_probes_file() {
     assert!(o.status.success(), "{stderr}");
     assert!(stderr.is_empty(), "unexpected notes: {stderr}");
     let stdout = String::from_utf8_lossy(&o.stdout);
-    assert!(
-        stdout.contains("spin-up 10 s") && stdout.contains("wrote"),
-        "{stdout}"
-    );
+    assert!(stdout.contains("spin-up 10 s") && stdout.contains("wrote"), "{stdout}");
     assert_eq!(listing(&out), ["spectra.parquet", "stats.parquet"]);
 
     let (rows, metadata) = read_stats(&out.join("stats.parquet"));
@@ -245,10 +215,7 @@ fn irregular_sampling_is_noted_on_stderr() {
     let o = run(&[input.as_os_str(), "-o".as_ref(), out.as_os_str()]);
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "{stderr}");
-    assert!(
-        stderr.contains("resampled") && stderr.contains("eta_up"),
-        "{stderr}"
-    );
+    assert!(stderr.contains("resampled") && stderr.contains("eta_up"), "{stderr}");
     let (rows, _) = read_stats(&out.join("stats.parquet"));
     assert!((stat(&rows, "peak_f", "eta_up", None) - 0.1).abs() < 0.005);
 }

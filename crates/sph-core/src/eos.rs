@@ -34,7 +34,11 @@ mod tests {
 
     #[test]
     fn pressure_and_density_are_inverse() {
-        let eos = LinearEos { rho0: 1000.0, c0: 30.0, p0: 0.0 };
+        let eos = LinearEos {
+            rho0: 1000.0,
+            c0: 30.0,
+            p0: 0.0,
+        };
         assert_eq!(eos.pressure(1000.0), 0.0);
         // 1 % compression at c0 = 30 m/s is 9 kPa.
         assert!((eos.pressure(1010.0) - 9000.0).abs() < 1e-9);

@@ -12,6 +12,7 @@
 //!   wedge opposite the corner belongs to no segment, and is filled by point
 //!   reflections of the fluid through the corner (the composition of the two
 //!   mirrors), kept where the corner point is the nearest wall point.
+//!
 //! Ties (lattice points exactly on a bisector) go to the segment listed
 //! first, so nothing is counted twice. Corners are assumed to be right
 //! angles or flatter; sharper concave corners would need more images.
@@ -137,6 +138,34 @@ impl GhostWalls {
         best.map(|(_, signed)| signed)
     }
 
+    /// If `x` is behind the wall, put it back by mirroring it across the
+    /// nearest segment and remove the velocity component into the wall.
+    /// Returns whether it had to. Mirror ghosts repel a particle from its own
+    /// image only weakly once it is closer than about h/4 to the wall (the
+    /// kernel gradient vanishes at zero distance), so a fast, thin front can
+    /// reach the wall; this keeps such a particle in the fluid, and the
+    /// solver counts how often it happens.
+    pub fn push_back(&self, x: &mut Vec2, v: &mut Vec2) -> bool {
+        let mut best: Option<(Real, &Segment)> = None;
+        for s in &self.segments {
+            let (_, dist) = s.closest(*x);
+            if best.is_none_or(|(b, _)| dist < b - 1e-12) {
+                best = Some((dist, s));
+            }
+        }
+        let Some((_, s)) = best else { return false };
+        let side = s.normal.dot(&(*x - s.start));
+        if side >= 0.0 {
+            return false;
+        }
+        *x -= 2.0 * side * s.normal;
+        let vn = v.dot(&s.normal);
+        if vn < 0.0 {
+            *v -= vn * s.normal;
+        }
+        true
+    }
+
     fn nearest(&self, x: Vec2) -> Nearest {
         let mut best = Real::INFINITY;
         let mut found = Nearest::Point(x);
@@ -156,14 +185,7 @@ impl GhostWalls {
 
     /// Append to `images` the ghosts of one candidate particle at `x`, whose
     /// own map from its real source is `base` (identity for a real particle).
-    pub fn add_ghosts(
-        &self,
-        source: u32,
-        base: &ImageMap,
-        x: Vec2,
-        radius: Real,
-        images: &mut ImageSet,
-    ) {
+    pub fn add_ghosts(&self, source: u32, base: &ImageMap, x: Vec2, radius: Real, images: &mut ImageSet) {
         for (k, s) in self.segments.iter().enumerate() {
             let side = s.normal.dot(&(x - s.start));
             if !(0.0..radius).contains(&side) {

@@ -6,7 +6,9 @@
 //! source's through a linear map (no-slip: -v, free-slip: the mirror of v,
 //! periodic: v) and, for wall images, its pressure is the source's plus the
 //! hydrostatic difference rho0 g . (x_image - x_source), so that a fluid at
-//! rest next to a wall feels no spurious force.
+//! rest next to a wall feels no spurious force. Wall-image pressure is
+//! clamped at the background pressure p0: without it a particle under
+//! tension at the tip of a dam-break front was pulled through the bed.
 //!
 //! An image has two velocities. The kinematic one (the mirror of v across
 //! the wall, for any wall) enters continuity and XSPH: it makes the normal
@@ -140,12 +142,13 @@ impl ImageSet {
                 *x = map.apply(xs);
                 *v = map.velocity * real_vel[s];
                 *vv = map.viscous * real_vel[s];
-                let dp = if map.hydrostatic {
-                    eos.rho0 * gravity.dot(&(*x - xs))
+                *p = if map.hydrostatic {
+                    // A wall only pushes: a ghost never pulls fluid towards the
+                    // wall, whatever tension the fluid next to it is under.
+                    (real_p[s] + eos.rho0 * gravity.dot(&(*x - xs))).max(eos.p0)
                 } else {
-                    0.0
+                    real_p[s]
                 };
-                *p = real_p[s] + dp;
                 *rho = eos.density(*p);
                 *m = real_mass[s];
                 *id = real_id[s];

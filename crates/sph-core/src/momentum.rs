@@ -16,6 +16,7 @@ pub fn pressure_acceleration(mass_j: Real, p_over_rho2_i: Real, p_over_rho2_j: R
 /// m_j (mu_i + mu_j)/(rho_i rho_j) (r_ij . gradW_ij)/(r_ij^2 + 0.01 h^2) v_ij,
 /// with mu = rho nu. `f` is the kernel gradient factor (gradW = f r).
 #[inline]
+#[allow(clippy::too_many_arguments)]
 pub fn laminar_viscous_acceleration(
     mass_j: Real,
     nu: Real,

@@ -73,7 +73,10 @@ mod tests {
 
     #[test]
     fn corner_particle_has_three_images() {
-        let per = Periodic { x: Some((0.0, 1.0)), y: Some((0.0, 1.0)) };
+        let per = Periodic {
+            x: Some((0.0, 1.0)),
+            y: Some((0.0, 1.0)),
+        };
         let mut images = ImageSet::default();
         per.add_images(0, Vec2::new(0.01, 0.99), 0.05, &mut images);
         assert_eq!(images.len(), 3);

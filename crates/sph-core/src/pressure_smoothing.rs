@@ -30,7 +30,10 @@ pub struct PressureSmoothing {
 
 impl Default for PressureSmoothing {
     fn default() -> Self {
-        Self { strength: 1.0, interval: 1 }
+        Self {
+            strength: 1.0,
+            interval: 1,
+        }
     }
 }
 

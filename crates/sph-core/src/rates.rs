@@ -72,7 +72,10 @@ impl RateMaxima {
     fn merge(self, o: Self) -> Self {
         // NaN-propagating max, so a non-finite state is never hidden.
         let m = |a: Real, b: Real| if a.is_nan() || b.is_nan() { Real::NAN } else { a.max(b) };
-        Self { speed: m(self.speed, o.speed), acc: m(self.acc, o.acc) }
+        Self {
+            speed: m(self.speed, o.speed),
+            acc: m(self.acc, o.acc),
+        }
     }
 }
 
@@ -150,7 +153,10 @@ fn run<const VISC: bool, const AV: bool, const RENORM: bool>(
             *acc_out = acc;
             *drho_out = drho;
             *sm_out = shepard.average();
-            RateMaxima { speed: vi.norm(), acc: acc.norm() }
+            RateMaxima {
+                speed: vi.norm(),
+                acc: acc.norm(),
+            }
         })
         .reduce(RateMaxima::default, RateMaxima::merge)
 }

@@ -99,7 +99,10 @@ impl Scene {
         for (axis, range) in [("x", self.periodic.x), ("y", self.periodic.y)] {
             if let Some((lo, hi)) = range {
                 if hi - lo < 4.0 * self.h {
-                    return bad(format!("periodic {axis} extent {} is shorter than two supports", hi - lo));
+                    return bad(format!(
+                        "periodic {axis} extent {} is shorter than two supports",
+                        hi - lo
+                    ));
                 }
             }
         }

@@ -10,6 +10,7 @@
 //!    x^{n+1} = x^n + dt [phi <v>* + (1 - phi) (v^n + v^{n+1})/2]
 //!    (paper Eq. 2 with the mid-step velocity, which keeps second order);
 //! 5. pressure smoothing, if the scene has it.
+//!
 //! Pressure follows density through the equation of state at every stage.
 
 use rayon::prelude::*;
@@ -39,6 +40,9 @@ pub struct StepStats {
     pub dt_max: Real,
     /// Neighbour-list rebuilds.
     pub rebuilds: u64,
+    /// Times a particle reached a wall and was put back (see
+    /// [`GhostWalls::push_back`]); zero in a healthy run.
+    pub wall_pushes: u64,
 }
 
 /// A running simulation.
@@ -53,6 +57,7 @@ pub struct Simulation {
     nl: NeighbourList,
     permute: PermuteScratch,
     order: Vec<u32>,
+    near_wall: Vec<u32>,
     list_radius: Real,
     moved_since_rebuild: Real,
     // Per-step scratch, one entry per real particle.
@@ -97,6 +102,7 @@ impl Simulation {
             nl: NeighbourList::default(),
             permute: PermuteScratch::default(),
             order: Vec::new(),
+            near_wall: Vec::new(),
             list_radius,
             moved_since_rebuild: 0.0,
             pos0: Vec::new(),
@@ -109,7 +115,13 @@ impl Simulation {
             scratch: Vec::new(),
             maxima: RateMaxima::default(),
             time: 0.0,
-            stats: StepStats { steps: 0, dt_min: Real::INFINITY, dt_max: 0.0, rebuilds: 0 },
+            stats: StepStats {
+                steps: 0,
+                dt_min: Real::INFINITY,
+                dt_max: 0.0,
+                rebuilds: 0,
+                wall_pushes: 0,
+            },
             scene,
         };
         sim.rebuild()?;
@@ -180,8 +192,12 @@ impl Simulation {
                 return Ok(taken);
             }
             let dt_acoustic = self.scene.time_step.cfl * self.scene.h / self.scene.eos.c0;
-            if !(dt_stable >= 1e-3 * dt_acoustic) {
-                return Err(SphError::TimeStepCollapse { dt: dt_stable, time: self.time, step: self.stats.steps });
+            if dt_stable.is_nan() || dt_stable < 1e-3 * dt_acoustic {
+                return Err(SphError::TimeStepCollapse {
+                    dt: dt_stable,
+                    time: self.time,
+                    step: self.stats.steps,
+                });
             }
             let dt = if remaining <= dt_stable {
                 remaining
@@ -248,6 +264,7 @@ impl Simulation {
                 .reduce(|| 0.0, Real::max)
         };
         self.moved_since_rebuild += moved;
+        self.keep_off_walls();
         self.images.update(&mut self.particles, &eos, self.scene.gravity);
 
         self.time += dt;
@@ -266,6 +283,17 @@ impl Simulation {
         }
         // Rates at t^{n+1}: the next predictor's, and the next time step's maxima.
         self.rates()
+    }
+
+    /// Put back any particle near a wall that a step carried behind it.
+    fn keep_off_walls(&mut self) {
+        let p = &mut self.particles;
+        for &i in &self.near_wall {
+            let i = i as usize;
+            if self.walls.push_back(&mut p.pos[i], &mut p.vel[i]) {
+                self.stats.wall_pushes += 1;
+            }
+        }
     }
 
     fn smooth_pressure(&mut self, alpha: Real) {
@@ -318,7 +346,11 @@ impl Simulation {
         self.maxima = compute_rates(
             &input,
             &self.terms,
-            PassOutput { acc: &mut self.acc, drho: &mut self.drho, smoothed_vel: &mut self.smoothed_vel },
+            PassOutput {
+                acc: &mut self.acc,
+                drho: &mut self.drho,
+                smoothed_vel: &mut self.smoothed_vel,
+            },
         );
         if !(self.maxima.speed.is_finite() && self.maxima.acc.is_finite()) {
             return Err(self.first_non_finite());
@@ -351,7 +383,14 @@ impl Simulation {
                 };
             }
         }
-        SphError::NonFinite { field: "rate maxima", time: self.time, step: self.stats.steps, id: 0, x: 0.0, y: 0.0 }
+        SphError::NonFinite {
+            field: "rate maxima",
+            time: self.time,
+            step: self.stats.steps,
+            id: 0,
+            x: 0.0,
+            y: 0.0,
+        }
     }
 
     /// Start a new neighbour epoch: wrap periodic particles, check the
@@ -376,7 +415,13 @@ impl Simulation {
                 })
                 .unwrap_or(0);
             let x = sim.particles.pos[i];
-            SphError::Escaped { id: sim.particles.id[i], x: x.x, y: x.y, time: sim.time, step: sim.stats.steps }
+            SphError::Escaped {
+                id: sim.particles.id[i],
+                x: x.x,
+                y: x.y,
+                time: sim.time,
+                step: sim.stats.steps,
+            }
         };
         // Sort the real particles by cell.
         if self.grid.build(&self.particles.pos[..n], self.list_radius).is_none() {
@@ -390,13 +435,21 @@ impl Simulation {
         let radius = self.list_radius;
         if !self.scene.periodic.is_empty() {
             for i in 0..n {
-                self.scene.periodic.add_images(i as u32, self.particles.pos[i], radius, &mut self.images);
+                self.scene
+                    .periodic
+                    .add_images(i as u32, self.particles.pos[i], radius, &mut self.images);
             }
         }
+        self.near_wall.clear();
         if !self.walls.is_empty() {
             let id = identity_map();
             for i in 0..n {
-                self.walls.add_ghosts(i as u32, &id, self.particles.pos[i], radius, &mut self.images);
+                let before = self.images.len();
+                self.walls
+                    .add_ghosts(i as u32, &id, self.particles.pos[i], radius, &mut self.images);
+                if self.images.len() > before {
+                    self.near_wall.push(i as u32);
+                }
             }
             let n_periodic = self.images.len();
             for k in 0..n_periodic {
@@ -406,13 +459,15 @@ impl Simulation {
             }
         }
         self.particles.push_image_slots(self.images.len());
-        self.images.update(&mut self.particles, &self.scene.eos, self.scene.gravity);
+        self.images
+            .update(&mut self.particles, &self.scene.eos, self.scene.gravity);
 
         if self.grid.build(&self.particles.pos, self.list_radius).is_none() {
             return Err(escaped(self));
         }
         let hint = (std::f64::consts::PI * (self.list_radius / self.scene.spacing).powi(2) * 1.6) as usize;
-        self.nl.build(&self.grid, &self.particles.pos, n, self.list_radius, hint);
+        self.nl
+            .build(&self.grid, &self.particles.pos, n, self.list_radius, hint);
         Ok(())
     }
 
@@ -425,14 +480,34 @@ impl Simulation {
             let x = p.pos[i];
             let (id, time, step) = (p.id[i], self.time, self.stats.steps);
             if !(x.x >= lo.x && x.x <= hi.x && x.y >= lo.y && x.y <= hi.y) {
-                return Err(SphError::Escaped { id, x: x.x, y: x.y, time, step });
+                return Err(SphError::Escaped {
+                    id,
+                    x: x.x,
+                    y: x.y,
+                    time,
+                    step,
+                });
             }
             if (p.rho[i] - self.scene.eos.rho0).abs() > band || !p.rho[i].is_finite() {
-                return Err(SphError::DensityOutOfBand { rho: p.rho[i], id, x: x.x, y: x.y, time, step });
+                return Err(SphError::DensityOutOfBand {
+                    rho: p.rho[i],
+                    id,
+                    x: x.x,
+                    y: x.y,
+                    time,
+                    step,
+                });
             }
             if let Some(d) = self.walls.signed_distance(x) {
                 if d < 0.0 {
-                    return Err(SphError::BehindWall { id, depth: -d, x: x.x, y: x.y, time, step });
+                    return Err(SphError::BehindWall {
+                        id,
+                        depth: -d,
+                        x: x.x,
+                        y: x.y,
+                        time,
+                        step,
+                    });
                 }
             }
         }

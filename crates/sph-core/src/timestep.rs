@@ -18,7 +18,12 @@ pub struct TimeStepControl {
 
 impl Default for TimeStepControl {
     fn default() -> Self {
-        Self { cfl: 0.25, viscous: 0.125, force: 0.25, max: Real::INFINITY }
+        Self {
+            cfl: 0.25,
+            viscous: 0.125,
+            force: 0.25,
+            max: Real::INFINITY,
+        }
     }
 }
 

@@ -18,7 +18,10 @@ impl ShepardSum {
     /// Start the sums with the particle's own contribution.
     #[inline]
     pub fn with_self(volume: Real, w0: Real, vel: Vec2) -> Self {
-        Self { weighted: volume * w0 * vel, weight: volume * w0 }
+        Self {
+            weighted: volume * w0 * vel,
+            weight: volume * w0,
+        }
     }
 
     /// Add neighbour j.

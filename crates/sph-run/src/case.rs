@@ -128,7 +128,13 @@ pub struct FluidSection {
 
 impl Default for FluidSection {
     fn default() -> Self {
-        Self { rho0: 1000.0, c0: 30.0, background_pressure: 0.0, viscosity: 1e-6, gravity: [0.0, -9.81] }
+        Self {
+            rho0: 1000.0,
+            c0: 30.0,
+            background_pressure: 0.0,
+            viscosity: 1e-6,
+            gravity: [0.0, -9.81],
+        }
     }
 }
 
@@ -177,7 +183,11 @@ pub struct SmoothingSection {
 
 impl Default for SmoothingSection {
     fn default() -> Self {
-        Self { enabled: true, strength: 1.0, interval: 1 }
+        Self {
+            enabled: true,
+            strength: 1.0,
+            interval: 1,
+        }
     }
 }
 
@@ -248,21 +258,32 @@ pub struct ValidationSection {
 /// Read `path`, apply `overrides` (`section.key=value`) and check the result.
 pub fn load_case(path: &Path, overrides: &[String]) -> Result<Case, CaseError> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| CaseError::Io { file: file.clone(), reason: e.to_string() })?;
-    let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let text = std::fs::read_to_string(path).map_err(|e| CaseError::Io {
+        file: file.clone(),
+        reason: e.to_string(),
+    })?;
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
     parse_case(&text, &file, &stem, overrides)
 }
 
 /// Parse case text (see [`load_case`]); `file` names it in errors.
 pub fn parse_case(text: &str, file: &str, default_name: &str, overrides: &[String]) -> Result<Case, CaseError> {
-    let mut table: toml::Table =
-        text.parse().map_err(|e: toml::de::Error| CaseError::Parse { file: file.into(), reason: one_line(&e) })?;
+    let mut table: toml::Table = text.parse().map_err(|e: toml::de::Error| CaseError::Parse {
+        file: file.into(),
+        reason: one_line(&e),
+    })?;
     for arg in overrides {
         apply_override(&mut table, arg)?;
     }
     let mut case: Case = toml::Value::Table(table)
         .try_into()
-        .map_err(|e: toml::de::Error| CaseError::Parse { file: file.into(), reason: one_line(&e) })?;
+        .map_err(|e: toml::de::Error| CaseError::Parse {
+            file: file.into(),
+            reason: one_line(&e),
+        })?;
     if case.name.is_empty() {
         case.name = default_name.to_string();
     }
@@ -279,7 +300,10 @@ fn one_line(e: &toml::de::Error) -> String {
 }
 
 fn apply_override(table: &mut toml::Table, arg: &str) -> Result<(), CaseError> {
-    let err = |reason: &str| CaseError::Override { arg: arg.into(), reason: reason.into() };
+    let err = |reason: &str| CaseError::Override {
+        arg: arg.into(),
+        reason: reason.into(),
+    };
     let (key, raw) = arg.split_once('=').ok_or_else(|| err("expected section.key=value"))?;
     let path: Vec<&str> = key.trim().split('.').collect();
     if path.iter().any(|p| p.is_empty()) {
@@ -304,10 +328,20 @@ fn apply_override(table: &mut toml::Table, arg: &str) -> Result<(), CaseError> {
     Ok(())
 }
 
+/// A finite number above zero (NaN is not).
+fn is_positive(v: f64) -> bool {
+    v > 0.0 && v.is_finite()
+}
+
 /// Range and consistency checks beyond types.
 fn check_case(case: &Case, file: &str) -> Result<(), CaseError> {
     let invalid = |key: &str, value: f64, reason: &str| {
-        Err(CaseError::Invalid { file: file.into(), key: key.into(), value: value.to_string(), reason: reason.into() })
+        Err(CaseError::Invalid {
+            file: file.into(),
+            key: key.into(),
+            value: value.to_string(),
+            reason: reason.into(),
+        })
     };
     let positive = [
         ("time.end", case.time.end),
@@ -330,7 +364,11 @@ fn check_case(case: &Case, file: &str) -> Result<(), CaseError> {
         return invalid("numerics.xsph", case.numerics.xsph, "must lie in [0, 1]");
     }
     if case.numerics.cfl > 0.5 {
-        return invalid("numerics.cfl", case.numerics.cfl, "above the stable limit 0.5 of the predictor-corrector");
+        return invalid(
+            "numerics.cfl",
+            case.numerics.cfl,
+            "above the stable limit 0.5 of the predictor-corrector",
+        );
     }
     if case.output.interval > case.time.end {
         return invalid("output.interval", case.output.interval, "longer than time.end");
@@ -361,16 +399,25 @@ fn check_case(case: &Case, file: &str) -> Result<(), CaseError> {
                 return invalid("scene.force", *force, "must be finite");
             }
         }
-        SceneSection::TaylorGreen { side, velocity, reynolds } => {
+        SceneSection::TaylorGreen {
+            side,
+            velocity,
+            reynolds,
+        } => {
             need("scene.side", *side, 4.0 * case.particles.h_over_spacing)?;
-            if !(*velocity > 0.0) {
+            if !is_positive(*velocity) {
                 return invalid("scene.velocity", *velocity, "must be positive");
             }
-            if !(*reynolds > 0.0) {
+            if !is_positive(*reynolds) {
                 return invalid("scene.reynolds", *reynolds, "must be positive");
             }
         }
-        SceneSection::DamBreak { column_width, column_height, tank_length, tank_height } => {
+        SceneSection::DamBreak {
+            column_width,
+            column_height,
+            tank_length,
+            tank_height,
+        } => {
             need("scene.column_width", *column_width, 3.0)?;
             need("scene.column_height", *column_height, 3.0)?;
             if tank_length < column_width {
@@ -382,7 +429,7 @@ fn check_case(case: &Case, file: &str) -> Result<(), CaseError> {
         }
     }
     if let Some(v) = &case.validation {
-        if v.spacings.is_empty() || v.spacings.iter().any(|s| !(*s > 0.0)) {
+        if v.spacings.is_empty() || v.spacings.iter().any(|s| !is_positive(*s)) {
             return Err(CaseError::Invalid {
                 file: file.into(),
                 key: "validation.spacings".into(),
@@ -414,7 +461,13 @@ mod tests {
 
     #[test]
     fn parses_and_applies_overrides() {
-        let c = parse_case(TANK, "tank.toml", "tank", &["particles.spacing=0.005".into(), "time.end=2".into()]).unwrap();
+        let c = parse_case(
+            TANK,
+            "tank.toml",
+            "tank",
+            &["particles.spacing=0.005".into(), "time.end=2".into()],
+        )
+        .unwrap();
         assert_eq!(c.particles.spacing, 0.005);
         assert_eq!(c.time.end, 2.0);
         assert_eq!(c.name, "tank");
@@ -425,16 +478,25 @@ mod tests {
     fn rejects_unknown_key_naming_it() {
         let text = TANK.replace("spacing = 0.01", "spacing = 0.01\nspacng = 0.02");
         let e = parse_case(&text, "bad.toml", "bad", &[]).unwrap_err().to_string();
-        assert!(e.contains("bad.toml") && e.contains("spacng") && !e.contains('\n'), "{e}");
-        let e = parse_case(TANK, "t.toml", "t", &["scene.widht=1".into()]).unwrap_err().to_string();
+        assert!(
+            e.contains("bad.toml") && e.contains("spacng") && !e.contains('\n'),
+            "{e}"
+        );
+        let e = parse_case(TANK, "t.toml", "t", &["scene.widht=1".into()])
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("widht"), "{e}");
     }
 
     #[test]
     fn rejects_impossible_geometry() {
-        let e = parse_case(TANK, "t.toml", "t", &["scene.depth=0.3".into()]).unwrap_err().to_string();
+        let e = parse_case(TANK, "t.toml", "t", &["scene.depth=0.3".into()])
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("scene.depth") && e.contains("deeper"), "{e}");
-        let e = parse_case(TANK, "t.toml", "t", &["particles.spacing=-1".into()]).unwrap_err().to_string();
+        let e = parse_case(TANK, "t.toml", "t", &["particles.spacing=-1".into()])
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("particles.spacing"), "{e}");
     }
 }

@@ -46,7 +46,11 @@ impl FrameWriter {
         let fields: Vec<Field> = COLUMNS
             .iter()
             .map(|(name, _)| {
-                let ty = if *name == "id" { DataType::UInt32 } else { DataType::Float64 };
+                let ty = if *name == "id" {
+                    DataType::UInt32
+                } else {
+                    DataType::Float64
+                };
                 Field::new(*name, ty, false)
             })
             .collect();
@@ -64,7 +68,15 @@ impl FrameWriter {
             .set_key_value_metadata(Some(kv))
             .build();
         let writer = ArrowWriter::try_new(file, schema.clone(), Some(props))?;
-        Ok(Self { writer, schema, tmp, path: path.to_path_buf(), order: Vec::new(), vort: Vec::new(), frames: 0 })
+        Ok(Self {
+            writer,
+            schema,
+            tmp,
+            path: path.to_path_buf(),
+            order: Vec::new(),
+            vort: Vec::new(),
+            frames: 0,
+        })
     }
 
     /// Append the current state of `sim` as one frame.
@@ -77,11 +89,15 @@ impl FrameWriter {
         self.order.sort_unstable_by_key(|&i| p.id[i as usize]);
         let t = sim.time();
         let col = |f: &dyn Fn(usize) -> f64| -> ArrayRef {
-            Arc::new(Float64Array::from_iter_values(self.order.iter().map(|&i| f(i as usize))))
+            Arc::new(Float64Array::from_iter_values(
+                self.order.iter().map(|&i| f(i as usize)),
+            ))
         };
         let columns: Vec<ArrayRef> = vec![
             Arc::new(Float64Array::from(vec![t; n])),
-            Arc::new(UInt32Array::from_iter_values(self.order.iter().map(|&i| p.id[i as usize]))),
+            Arc::new(UInt32Array::from_iter_values(
+                self.order.iter().map(|&i| p.id[i as usize]),
+            )),
             col(&|i| p.pos[i].x),
             col(&|i| p.pos[i].y),
             col(&|i| p.vel[i].x),

@@ -15,6 +15,7 @@
 pub mod atomic;
 pub mod case;
 pub mod frames;
+pub mod frames_reader;
 pub mod run_info;
 pub mod runner;
 pub mod scenes;

@@ -39,7 +39,13 @@ fn main() -> ExitCode {
         }
     };
     let case_text = toml::to_string(&case).unwrap_or_default();
-    let opts = RunOptions { out: args.out.clone(), threads: args.threads, vtk: args.vtk, progress: !args.quiet, case_text };
+    let opts = RunOptions {
+        out: args.out.clone(),
+        threads: args.threads,
+        vtk: args.vtk,
+        progress: !args.quiet,
+        case_text,
+    };
     match run_case(&case, &opts) {
         Ok(RunOutcome::Finished(info)) => {
             eprintln!(
@@ -54,7 +60,11 @@ fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Ok(RunOutcome::Stopped(_, e)) => {
-            eprintln!("error: {}: stopped: {e}; files in {} are readable", case.name, args.out.display());
+            eprintln!(
+                "error: {}: stopped: {e}; files in {} are readable",
+                case.name,
+                args.out.display()
+            );
             ExitCode::from(3)
         }
         Err(e) => {

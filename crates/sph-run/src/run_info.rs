@@ -38,6 +38,8 @@ pub struct RunInfo {
     pub dt_max: f64,
     /// Neighbour-list rebuilds.
     pub rebuilds: u64,
+    /// Particles put back after reaching a wall (0 in a healthy run).
+    pub wall_pushes: u64,
     /// Frames written.
     pub frames: usize,
     /// `true`, or why the run stopped early.

@@ -62,7 +62,11 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
         ("git_revision".to_string(), GIT_REVISION.to_string()),
     ];
     let mut frames = FrameWriter::create(&opts.out.join("frames.parquet"), metadata)?;
-    let mut vtk = if opts.vtk { Some(VtkSeries::new(&opts.out)?) } else { None };
+    let mut vtk = if opts.vtk {
+        Some(VtkSeries::new(&opts.out)?)
+    } else {
+        None
+    };
     let setup_s = setup_start.elapsed().as_secs_f64();
 
     let n_frames = (case.time.end / case.output.interval + 1e-9).floor() as usize;
@@ -122,6 +126,7 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
         dt_min: if stats.steps > 0 { stats.dt_min } else { 0.0 },
         dt_max: stats.dt_max,
         rebuilds: stats.rebuilds,
+        wall_pushes: stats.wall_pushes,
         frames: n_written,
         finished: match &stop {
             None => serde_json::Value::Bool(true),

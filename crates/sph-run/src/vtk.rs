@@ -19,7 +19,11 @@ impl VtkSeries {
     pub fn new(dir: &Path) -> Result<Self> {
         let dir = dir.join("vtk");
         std::fs::create_dir_all(&dir).with_context(|| format!("{}: cannot create", dir.display()))?;
-        Ok(Self { dir, entries: Vec::new(), vort: Vec::new() })
+        Ok(Self {
+            dir,
+            entries: Vec::new(),
+            vort: Vec::new(),
+        })
     }
 
     /// Write the current state as `frame_NNNNN.vtu`.
@@ -34,7 +38,9 @@ impl VtkSeries {
         for x in &p.pos[..n] {
             let _ = writeln!(s, "{} {} 0", x.x, x.y);
         }
-        s.push_str("</DataArray>\n</Points>\n<Cells>\n<DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">\n");
+        s.push_str(
+            "</DataArray>\n</Points>\n<Cells>\n<DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">\n",
+        );
         for i in 0..n {
             let _ = write!(s, "{i} ");
         }
@@ -73,9 +79,13 @@ impl VtkSeries {
 
     /// Write `dir/frames.pvd` listing every frame.
     pub fn finish(self, dir: &Path) -> Result<()> {
-        let mut s = String::from("<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n");
+        let mut s =
+            String::from("<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n");
         for (t, name) in &self.entries {
-            let _ = writeln!(s, "<DataSet timestep=\"{t}\" group=\"\" part=\"0\" file=\"vtk/{name}\"/>");
+            let _ = writeln!(
+                s,
+                "<DataSet timestep=\"{t}\" group=\"\" part=\"0\" file=\"vtk/{name}\"/>"
+            );
         }
         s.push_str("</Collection>\n</VTKFile>\n");
         crate::atomic::write(&dir.join("frames.pvd"), s.as_bytes())

@@ -21,7 +21,12 @@ pub fn fill_rectangle(
             // Mass from the local density, so that every particle starts with
             // the volume dx^2 it really occupies on the lattice.
             let _ = rho0;
-            out.push(ParticleInit { pos, vel, rho, mass: rho * dx * dx });
+            out.push(ParticleInit {
+                pos,
+                vel,
+                rho,
+                mass: rho * dx * dx,
+            });
         }
     }
 }

@@ -50,7 +50,11 @@ pub struct BuiltScene {
 /// Build the scene a case describes.
 pub fn build_scene(case: &Case) -> BuiltScene {
     let dx = case.particles.spacing;
-    let eos = LinearEos { rho0: case.fluid.rho0, c0: case.fluid.c0, p0: case.fluid.background_pressure };
+    let eos = LinearEos {
+        rho0: case.fluid.rho0,
+        c0: case.fluid.c0,
+        p0: case.fluid.background_pressure,
+    };
     let mut scene = Scene::with_defaults(dx, eos);
     scene.h = case.particles.h_over_spacing * dx;
     scene.gravity = Vec2::new(case.fluid.gravity[0], case.fluid.gravity[1]);
@@ -60,20 +64,28 @@ pub fn build_scene(case: &Case) -> BuiltScene {
     scene.renormalise = n.renormalise;
     scene.artificial_viscosity = n.artificial_viscosity;
     scene.skin = n.skin;
-    scene.time_step = TimeStepControl { cfl: n.cfl, ..TimeStepControl::default() };
-    scene.pressure_smoothing = n
-        .pressure_smoothing
-        .enabled
-        .then_some(PressureSmoothing { strength: n.pressure_smoothing.strength, interval: n.pressure_smoothing.interval.max(1) });
+    scene.time_step = TimeStepControl {
+        cfl: n.cfl,
+        ..TimeStepControl::default()
+    };
+    scene.pressure_smoothing = n.pressure_smoothing.enabled.then_some(PressureSmoothing {
+        strength: n.pressure_smoothing.strength,
+        interval: n.pressure_smoothing.interval.max(1),
+    });
     let reference_length = match &case.scene {
         SceneSection::Tank { width, depth, height } => tank::build(&mut scene, *width, *depth, *height),
         SceneSection::Poiseuille { gap, length, force } => poiseuille::build(&mut scene, *gap, *length, *force),
-        SceneSection::TaylorGreen { side, velocity, reynolds } => {
-            taylor_green::build(&mut scene, *side, *velocity, *reynolds)
-        }
-        SceneSection::DamBreak { column_width, column_height, tank_length, tank_height } => {
-            dam_break::build(&mut scene, *column_width, *column_height, *tank_length, *tank_height)
-        }
+        SceneSection::TaylorGreen {
+            side,
+            velocity,
+            reynolds,
+        } => taylor_green::build(&mut scene, *side, *velocity, *reynolds),
+        SceneSection::DamBreak {
+            column_width,
+            column_height,
+            tank_length,
+            tank_height,
+        } => dam_break::build(&mut scene, *column_width, *column_height, *tank_length, *tank_height),
     };
     let geometry = geometry_of(&scene, reference_length);
     BuiltScene { scene, geometry }
@@ -94,7 +106,10 @@ fn geometry_of(scene: &Scene, reference_length: f64) -> Geometry {
             .collect(),
         periodic_x: scene.periodic.x.map(|(a, b)| [a, b]),
         periodic_y: scene.periodic.y.map(|(a, b)| [a, b]),
-        bounds: [[scene.bounds.0.x, scene.bounds.0.y], [scene.bounds.1.x, scene.bounds.1.y]],
+        bounds: [
+            [scene.bounds.0.x, scene.bounds.0.y],
+            [scene.bounds.1.x, scene.bounds.1.y],
+        ],
         reference_length,
     }
 }
@@ -102,7 +117,12 @@ fn geometry_of(scene: &Scene, reference_length: f64) -> Geometry {
 /// An open-topped rectangular tank wall: left wall down, bed, right wall up.
 pub fn open_tank(x0: f64, x1: f64, height: f64, slip: Slip) -> Wall {
     Wall {
-        points: vec![Vec2::new(x0, height), Vec2::new(x0, 0.0), Vec2::new(x1, 0.0), Vec2::new(x1, height)],
+        points: vec![
+            Vec2::new(x0, height),
+            Vec2::new(x0, 0.0),
+            Vec2::new(x1, 0.0),
+            Vec2::new(x1, height),
+        ],
         slip,
     }
 }

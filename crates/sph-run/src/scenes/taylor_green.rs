@@ -12,11 +12,17 @@ pub fn build(scene: &mut Scene, side: f64, velocity: f64, reynolds: f64) -> f64 
     let side = (side / dx).round() * dx;
     scene.gravity = Vec2::zeros();
     scene.viscosity = velocity * side / reynolds;
-    scene.periodic = Periodic { x: Some((0.0, side)), y: Some((0.0, side)) };
+    scene.periodic = Periodic {
+        x: Some((0.0, side)),
+        y: Some((0.0, side)),
+    };
     let k = 2.0 * std::f64::consts::PI / side;
     let eos = scene.eos;
     fill_rectangle(&mut scene.particles, (0.0, 0.0), (side, side), dx, eos.rho0, |x| {
-        let vel = Vec2::new(-velocity * (k * x.x).cos() * (k * x.y).sin(), velocity * (k * x.x).sin() * (k * x.y).cos());
+        let vel = Vec2::new(
+            -velocity * (k * x.x).cos() * (k * x.y).sin(),
+            velocity * (k * x.x).sin() * (k * x.y).cos(),
+        );
         let p = -eos.rho0 * velocity * velocity / 4.0 * ((2.0 * k * x.x).cos() + (2.0 * k * x.y).cos());
         (vel, eos.density(eos.p0 + p))
     });

@@ -1,0 +1,136 @@
+//! Error against wall-clock time, log-log, one figure per validation case.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use plotters::prelude::*;
+
+use crate::summary::SummaryRow;
+
+const COLOURS: [RGBColor; 6] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(148, 103, 189),
+    RGBColor(255, 127, 14),
+    RGBColor(23, 190, 207),
+];
+
+/// Draw the figure of `case` from `rows` as SVG text.
+pub fn error_against_wall_time(case: &str, rows: &[SummaryRow]) -> Result<String> {
+    let rows: Vec<&SummaryRow> = rows
+        .iter()
+        .filter(|r| r.case == case && r.error > 0.0 && r.wall_s > 0.0)
+        .collect();
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (720, 480)).into_drawing_area();
+        root.fill(&WHITE)?;
+        let (mut t0, mut t1, mut e0, mut e1) = (f64::INFINITY, 0.0f64, f64::INFINITY, 0.0f64);
+        for r in &rows {
+            t0 = t0.min(r.wall_s);
+            t1 = t1.max(r.wall_s);
+            e0 = e0.min(r.error);
+            e1 = e1.max(r.error);
+        }
+        if rows.is_empty() {
+            (t0, t1, e0, e1) = (0.1, 10.0, 1e-3, 1.0);
+        }
+        let mut chart = ChartBuilder::on(&root)
+            .caption(format!("{case}: error against run time"), ("sans-serif", 22))
+            .margin(14)
+            .x_label_area_size(48)
+            .y_label_area_size(70)
+            .build_cartesian_2d((t0 / 2.0..t1 * 2.0).log_scale(), (e0 / 2.0..e1 * 2.0).log_scale())?;
+        chart
+            .configure_mesh()
+            .x_desc("wall-clock time of the step loop [s]")
+            .y_desc("relative error [-]")
+            .y_label_formatter(&|v| format!("{v:.0e}"))
+            .draw()?;
+        let mut metrics: Vec<&str> = rows.iter().map(|r| r.metric.as_str()).collect();
+        metrics.dedup();
+        metrics.sort();
+        metrics.dedup();
+        for (k, metric) in metrics.iter().enumerate() {
+            let colour = COLOURS[k % COLOURS.len()];
+            let mut pts: Vec<&&SummaryRow> = rows.iter().filter(|r| r.metric == *metric).collect();
+            pts.sort_by(|a, b| a.wall_s.total_cmp(&b.wall_s));
+            chart
+                .draw_series(LineSeries::new(
+                    pts.iter().map(|r| (r.wall_s, r.error)),
+                    colour.stroke_width(2),
+                ))?
+                .label(metric.to_string())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], colour.stroke_width(2)));
+            chart.draw_series(pts.iter().map(|r| Circle::new((r.wall_s, r.error), 4, colour.filled())))?;
+            chart.draw_series(pts.iter().map(|r| {
+                Text::new(
+                    format!("dx={}", r.spacing),
+                    (r.wall_s, r.error),
+                    ("sans-serif", 12).into_font(),
+                )
+            }))?;
+        }
+        chart
+            .configure_series_labels()
+            .border_style(BLACK)
+            .background_style(WHITE.mix(0.8))
+            .draw()?;
+        root.present()?;
+    }
+    Ok(svg)
+}
+
+/// Write `DIR/<case>_error_vs_wall.svg` for every case in `rows`.
+pub fn write_validation_figures(rows: &[SummaryRow], dir: &Path) -> Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create", dir.display()))?;
+    let mut cases: Vec<&str> = rows.iter().map(|r| r.case.as_str()).collect();
+    cases.sort();
+    cases.dedup();
+    let mut out = Vec::new();
+    for case in cases {
+        let svg = error_against_wall_time(case, rows)?;
+        let path = dir.join(format!("{case}_error_vs_wall.svg"));
+        let tmp = dir.join(format!(".{case}_error_vs_wall.svg.partial"));
+        std::fs::write(&tmp, svg).with_context(|| format!("{}: cannot write", tmp.display()))?;
+        std::fs::rename(&tmp, &path)?;
+        out.push(path);
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(dx: f64, wall: f64, err: f64, metric: &str) -> SummaryRow {
+        SummaryRow {
+            case: "tank".into(),
+            spacing: dx,
+            particles: 1.0,
+            wall_s: wall,
+            metric: metric.into(),
+            error: err,
+        }
+    }
+
+    /// The figure is well-formed SVG with a title, labelled axes and one
+    /// marker per row.
+    #[test]
+    fn figure_has_title_axes_and_points() {
+        let rows = vec![
+            row(0.02, 1.0, 0.1, "a"),
+            row(0.01, 4.0, 0.03, "a"),
+            row(0.01, 4.0, 0.05, "b"),
+        ];
+        let svg = error_against_wall_time("tank", &rows).unwrap();
+        assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+        assert!(svg.contains("tank: error against run time"));
+        assert!(svg.contains("wall-clock time of the step loop [s]") && svg.contains("relative error [-]"));
+        assert_eq!(svg.matches("<circle").count(), 3);
+        // Balanced tags: every opened element is closed.
+        let opened = svg.matches("<text").count();
+        assert_eq!(opened, svg.matches("</text>").count());
+    }
+}

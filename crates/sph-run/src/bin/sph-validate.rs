@@ -1,0 +1,97 @@
+//! `sph-validate`: run every validation case at each of its spacings, score
+//! it against its reference and write `summary.csv` (error against wall time).
+
+use std::path::PathBuf;
+
+use anyhow::{Context, Result};
+use clap::Parser;
+use sph_run::frames_reader::read_frames;
+use sph_run::validation::{observed_orders, score_run, summary_csv, SummaryRow};
+use sph_run::{load_case, run_case, RunOptions, RunOutcome};
+
+/// Run the validation ladder and write the error-against-run-time summary.
+#[derive(Parser, Debug)]
+#[command(version, about)]
+struct Args {
+    /// Case files (each with a [validation] section).
+    #[arg(required = true)]
+    cases: Vec<PathBuf>,
+    /// Where the runs go.
+    #[arg(long, default_value = "runs/validation")]
+    runs: PathBuf,
+    /// Summary CSV to write.
+    #[arg(long, default_value = "reports/validation/summary.csv")]
+    summary: PathBuf,
+    /// Reference data folder.
+    #[arg(long, default_value = "data")]
+    data: PathBuf,
+    /// Extra overrides for every run (e.g. time.end=0.5 for a smoke test).
+    #[arg(long = "set")]
+    set: Vec<String>,
+    /// Worker threads.
+    #[arg(long, default_value_t = 0)]
+    threads: usize,
+    /// Use only the N coarsest spacings of each case.
+    #[arg(long)]
+    coarsest: Option<usize>,
+}
+
+fn main() -> Result<()> {
+    let args = Args::parse();
+    let mut rows = Vec::new();
+    for path in &args.cases {
+        let case = load_case(path, &args.set)?;
+        let Some(v) = case.validation.clone() else {
+            eprintln!("{}: no [validation] section, skipped", path.display());
+            continue;
+        };
+        let spacings: Vec<f64> = v
+            .spacings
+            .iter()
+            .take(args.coarsest.unwrap_or(usize::MAX))
+            .cloned()
+            .collect();
+        for dx in spacings {
+            let mut set = args.set.clone();
+            set.push(format!("particles.spacing={dx}"));
+            let case = load_case(path, &set)?;
+            let out = args.runs.join(&case.name).join(format!("dx{dx}"));
+            let opts = RunOptions {
+                out: out.clone(),
+                threads: args.threads,
+                vtk: false,
+                progress: true,
+                case_text: toml::to_string(&case)?,
+            };
+            let info = match run_case(&case, &opts)? {
+                RunOutcome::Finished(info) => info,
+                RunOutcome::Stopped(_, e) => anyhow::bail!("{}: dx = {dx}: stopped: {e}", case.name),
+            };
+            let frames = read_frames(&out.join("frames.parquet"))?;
+            let scores = score_run(&case, &frames, &args.data).with_context(|| format!("{}: scoring", case.name))?;
+            for s in scores {
+                eprintln!(
+                    "{:>14} dx={dx:<7} {:>7.0} particles {:>8.1} s  {:<22} {:.4e}",
+                    case.name, info.fluid_particles, info.wall_s, s.metric, s.error
+                );
+                rows.push(SummaryRow {
+                    case: case.name.clone(),
+                    spacing: dx,
+                    particles: info.fluid_particles,
+                    steps: info.steps,
+                    wall_s: info.wall_s,
+                    metric: s.metric,
+                    error: s.error,
+                    order: None,
+                });
+            }
+        }
+    }
+    observed_orders(&mut rows);
+    if let Some(dir) = args.summary.parent() {
+        std::fs::create_dir_all(dir)?;
+    }
+    sph_run::atomic::write(&args.summary, summary_csv(&rows).as_bytes())?;
+    print!("{}", summary_csv(&rows));
+    Ok(())
+}
