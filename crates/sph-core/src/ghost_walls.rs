@@ -127,15 +127,25 @@ impl GhostWalls {
     /// Signed distance [m] of `x` from the nearest wall segment, positive on
     /// the fluid side (used to detect particles that crossed a wall).
     pub fn signed_distance(&self, x: Vec2) -> Option<Real> {
-        let mut best: Option<(Real, Real)> = None;
+        self.nearest_segment(x).map(|(dist, s)| {
+            if s.normal.dot(&(x - s.start)) < 0.0 {
+                -dist
+            } else {
+                dist
+            }
+        })
+    }
+
+    /// Distance to, and the first of, the nearest segments.
+    fn nearest_segment(&self, x: Vec2) -> Option<(Real, &Segment)> {
+        let mut best: Option<(Real, &Segment)> = None;
         for s in &self.segments {
             let (_, dist) = s.closest(x);
             if best.is_none_or(|(b, _)| dist < b - 1e-12) {
-                let side = s.normal.dot(&(x - s.start));
-                best = Some((dist, if side < 0.0 { -dist } else { dist }));
+                best = Some((dist, s));
             }
         }
-        best.map(|(_, signed)| signed)
+        best
     }
 
     /// If `x` is behind the wall, put it back by mirroring it across the
@@ -146,14 +156,9 @@ impl GhostWalls {
     /// reach the wall; this keeps such a particle in the fluid, and the
     /// solver counts how often it happens.
     pub fn push_back(&self, x: &mut Vec2, v: &mut Vec2) -> bool {
-        let mut best: Option<(Real, &Segment)> = None;
-        for s in &self.segments {
-            let (_, dist) = s.closest(*x);
-            if best.is_none_or(|(b, _)| dist < b - 1e-12) {
-                best = Some((dist, s));
-            }
-        }
-        let Some((_, s)) = best else { return false };
+        let Some((_, s)) = self.nearest_segment(*x) else {
+            return false;
+        };
         let side = s.normal.dot(&(*x - s.start));
         if side >= 0.0 {
             return false;

@@ -527,14 +527,4 @@ impl Simulation {
         let p = &self.particles;
         (0..p.n_real).map(|i| 0.5 * p.mass[i] * p.vel[i].norm_squared()).sum()
     }
-
-    /// Bytes held per fluid particle by the solver's arrays (approximate).
-    pub fn bytes_per_particle(&self) -> Real {
-        let n = self.particles.n_real.max(1) as Real;
-        let total = self.particles.pos.capacity() * (16 + 16 + 8 + 8 + 8 + 4)
-            + self.nl.bytes()
-            + self.pos0.capacity() * (16 + 16 + 8 + 16 + 8 + 16 + 32 + 8)
-            + self.images.len() * (4 + 56);
-        total as Real / n
-    }
 }

@@ -80,7 +80,6 @@ pub fn read_frames(path: &Path) -> Result<Vec<Frame>> {
             f.p.push(cols[4].value(r));
             f.rho.push(cols[5].value(r));
         }
-        let _ = t.len();
     }
     Ok(frames)
 }

@@ -12,7 +12,7 @@ pub fn build(scene: &mut Scene, a: f64, height: f64, tank_length: f64, tank_heig
     let eos = scene.eos;
     let height = (height / dx).round() * dx;
     scene.walls.push(open_tank(0.0, tank_length, tank_height, Slip::NoSlip));
-    fill_rectangle(&mut scene.particles, (0.0, 0.0), (a, height), dx, eos.rho0, |x| {
+    fill_rectangle(&mut scene.particles, (0.0, 0.0), (a, height), dx, |x| {
         (Vec2::zeros(), hydrostatic_density(&eos, g, height, x.y))
     });
     scene.bounds = (Vec2::new(-dx, -dx), Vec2::new(tank_length + dx, 20.0 * tank_height));

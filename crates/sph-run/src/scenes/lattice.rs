@@ -3,13 +3,12 @@
 use sph_core::{LinearEos, ParticleInit, Vec2};
 
 /// Fill [x0, x1] x [y0, y1] with particles at cell centres of spacing `dx`,
-/// each with `init(pos)` giving (velocity, density); mass rho0 dx^2.
+/// each with `init(pos)` giving (velocity, density); mass rho dx^2.
 pub fn fill_rectangle(
     out: &mut Vec<ParticleInit>,
     (x0, y0): (f64, f64),
     (x1, y1): (f64, f64),
     dx: f64,
-    rho0: f64,
     mut init: impl FnMut(Vec2) -> (Vec2, f64),
 ) {
     let nx = ((x1 - x0) / dx).round() as usize;
@@ -20,7 +19,6 @@ pub fn fill_rectangle(
             let (vel, rho) = init(pos);
             // Mass from the local density, so that every particle starts with
             // the volume dx^2 it really occupies on the lattice.
-            let _ = rho0;
             out.push(ParticleInit {
                 pos,
                 vel,

@@ -26,7 +26,7 @@ pub fn build(scene: &mut Scene, gap: f64, length: f64, force: f64) -> f64 {
         slip: Slip::NoSlip,
     });
     let rho0 = scene.eos.rho0;
-    fill_rectangle(&mut scene.particles, (0.0, 0.0), (length, gap), dx, rho0, |_| {
+    fill_rectangle(&mut scene.particles, (0.0, 0.0), (length, gap), dx, |_| {
         (Vec2::zeros(), rho0)
     });
     scene.bounds = (Vec2::new(-length, -dx), Vec2::new(2.0 * length, gap + dx));

@@ -18,7 +18,7 @@ pub fn build(scene: &mut Scene, side: f64, velocity: f64, reynolds: f64) -> f64 
     };
     let k = 2.0 * std::f64::consts::PI / side;
     let eos = scene.eos;
-    fill_rectangle(&mut scene.particles, (0.0, 0.0), (side, side), dx, eos.rho0, |x| {
+    fill_rectangle(&mut scene.particles, (0.0, 0.0), (side, side), dx, |x| {
         let vel = Vec2::new(
             -velocity * (k * x.x).cos() * (k * x.y).sin(),
             velocity * (k * x.x).sin() * (k * x.y).cos(),
