@@ -1,13 +1,15 @@
-//! `jump-chart validation SUMMARY.csv -o DIR`: error-against-run-time figures.
+//! `jump-chart`: the study's SVG figures and the paper report.
 
 use std::path::PathBuf;
+use std::process::ExitCode;
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};
 
-/// SVG figures for the SPH hydraulic-jump study.
+/// SVG figures for the SPH hydraulic-jump study (De Padova, Mossa &
+/// Sibilla 2017) and the report beside the paper's numbers.
 #[derive(Parser, Debug)]
-#[command(version, about)]
+#[command(name = "jump-chart", version, about, long_about)]
 struct Args {
     #[command(subcommand)]
     command: Command,
@@ -23,16 +25,49 @@ enum Command {
         #[arg(short, long)]
         out: PathBuf,
     },
+    /// Fig. 15: regime chart yt/y1 against F1 with the A-jump and B-jump
+    /// momentum limits at s/y1 = 0.9 and the seven tests of Table 1 marked
+    /// by observed type (filled) and simulated type (open, from the
+    /// `run_label` metadata of runs/<case>/probes.parquet).
+    Regime {
+        /// Runs folders holding <case>/probes.parquet (T1..T7), or case
+        /// folders themselves. Without any, only the observed types are drawn.
+        #[arg(long, value_name = "DIR", num_args = 1..)]
+        runs: Vec<PathBuf>,
+        /// Output SVG.
+        #[arg(short, long, value_name = "OUT.svg")]
+        out: PathBuf,
+    },
 }
 
-fn main() -> Result<()> {
-    match Args::parse().command {
+fn main() -> ExitCode {
+    match real_main(Args::parse().command) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("jump-chart: error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn real_main(command: Command) -> Result<()> {
+    match command {
         Command::Validation { summary, out } => {
             let rows = jump_chart::read_summary(&summary)?;
             for path in jump_chart::write_validation_figures(&rows, &out)? {
                 eprintln!("wrote {}", path.display());
             }
         }
+        Command::Regime { runs, out } => {
+            let names: Vec<&str> = jump_chart::paper::TESTS.iter().map(|t| t.name).collect();
+            let simulated = jump_chart::runs::simulated_types(&runs, &names)?;
+            let svg = jump_chart::regime::regime_svg(&jump_chart::regime::chart_tests(&simulated))?;
+            wrote(jump_chart::svg::write_svg(&out, &svg)?);
+        }
     }
     Ok(())
+}
+
+fn wrote(path: PathBuf) {
+    eprintln!("wrote {}", path.display());
 }

@@ -1,0 +1,223 @@
+//! Plumbing shared by every figure: drawing into an SVG string, the
+//! document `<title>`, the palette, line panels, and atomic writing.
+
+use std::path::{Path, PathBuf};
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::error::{one_line, Error, Result};
+
+/// What a drawing closure returns; plotters' errors are boxed.
+pub type DrawResult<T = ()> = std::result::Result<T, Box<dyn std::error::Error>>;
+
+/// The root drawing area of a figure.
+pub type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
+
+/// Series colours (colour-blind-safe first six of the Tableau palette).
+pub const COLOURS: [RGBColor; 6] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(148, 103, 189),
+    RGBColor(255, 127, 14),
+    RGBColor(23, 190, 207),
+];
+
+/// Font of figure titles.
+pub const TITLE_FONT: (&str, u32) = ("sans-serif", 22);
+/// Font of panel captions.
+pub const CAPTION_FONT: (&str, u32) = ("sans-serif", 16);
+
+/// Draws a `width` x `height` figure titled `title` with `draw` and returns
+/// the SVG text, with the title also as the document's `<title>`.
+pub fn render(title: &str, (width, height): (u32, u32), draw: impl FnOnce(&Area) -> DrawResult) -> Result<String> {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (width, height)).into_drawing_area();
+        let drawn = (|| -> DrawResult {
+            root.fill(&WHITE)?;
+            let body = root.titled(title, TITLE_FONT)?;
+            draw(&body)?;
+            root.present()?;
+            Ok(())
+        })();
+        drawn.map_err(|e| Error::Draw {
+            figure: title.to_string(),
+            message: one_line(e),
+        })?;
+    }
+    Ok(with_document_title(&svg, title))
+}
+
+/// Inserts `<title>` right after the opening `<svg ...>` tag.
+fn with_document_title(svg: &str, title: &str) -> String {
+    let Some(end) = svg
+        .find("<svg")
+        .and_then(|start| svg[start..].find('>').map(|e| start + e + 1))
+    else {
+        return svg.to_string();
+    };
+    format!("{}\n<title>{}</title>{}", &svg[..end], xml_escape(title), &svg[end..])
+}
+
+/// Escapes text for XML content and attributes.
+pub fn xml_escape(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&apos;"),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// `base` prefixed with `prefix: ` when a prefix is given (the `--title` option).
+pub fn titled(prefix: Option<&str>, base: &str) -> String {
+    match prefix {
+        Some(p) if !p.trim().is_empty() => format!("{}: {base}", p.trim()),
+        _ => base.to_string(),
+    }
+}
+
+/// One named line of a panel.
+pub struct Line<'a> {
+    pub label: String,
+    pub points: &'a [(f64, f64)],
+    pub colour: RGBColor,
+}
+
+/// Axis descriptions and ranges of a panel.
+pub struct Axes<'a> {
+    pub caption: Option<String>,
+    pub x_desc: &'a str,
+    pub y_desc: &'a str,
+    pub x: std::ops::Range<f64>,
+    pub y: std::ops::Range<f64>,
+}
+
+/// Draws `lines` on `area`, with a legend when there is more than one.
+pub fn line_panel(area: &Area, axes: &Axes, lines: &[Line]) -> DrawResult {
+    let mut builder = ChartBuilder::on(area);
+    if let Some(caption) = &axes.caption {
+        builder.caption(caption, CAPTION_FONT);
+    }
+    let mut chart = builder
+        .margin(12)
+        .x_label_area_size(44)
+        .y_label_area_size(72)
+        .build_cartesian_2d(axes.x.clone(), axes.y.clone())?;
+    chart
+        .configure_mesh()
+        .x_desc(axes.x_desc)
+        .y_desc(axes.y_desc)
+        .y_label_formatter(&|v| short_number(*v))
+        .x_label_formatter(&|v| short_number(*v))
+        .draw()?;
+    for line in lines {
+        let colour = line.colour;
+        let drawn = chart.draw_series(LineSeries::new(line.points.iter().copied(), colour.stroke_width(2)))?;
+        if lines.len() > 1 {
+            drawn
+                .label(line.label.clone())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], colour.stroke_width(2)));
+        }
+    }
+    if lines.len() > 1 {
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .border_style(BLACK)
+            .background_style(WHITE.mix(0.85))
+            .draw()?;
+    }
+    Ok(())
+}
+
+/// A tick label without trailing noise: `0.1`, `2`, `1.5e-4`.
+pub fn short_number(v: f64) -> String {
+    if v == 0.0 {
+        return "0".to_string();
+    }
+    let a = v.abs();
+    if !(1e-3..1e5).contains(&a) {
+        return format!("{v:.1e}");
+    }
+    let s = format!("{v:.4}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    s.to_string()
+}
+
+/// A padded range covering `values` (finite ones), or `fallback` when empty.
+pub fn padded_range(values: impl Iterator<Item = f64>, fallback: std::ops::Range<f64>) -> std::ops::Range<f64> {
+    let (lo, hi) = values
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)));
+    if !lo.is_finite() {
+        return fallback;
+    }
+    let pad = if hi > lo {
+        0.05 * (hi - lo)
+    } else {
+        lo.abs().max(1e-3) * 0.1
+    };
+    lo - pad..hi + pad
+}
+
+/// Writes `svg` to `path` through `.NAME.partial` beside it and a rename,
+/// creating the parent folder.
+pub fn write_svg(path: &Path, svg: &str) -> Result<PathBuf> {
+    let write_error = |p: &Path, e: std::io::Error| Error::Write {
+        path: p.to_path_buf(),
+        message: one_line(e),
+    };
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    std::fs::create_dir_all(dir).map_err(|e| write_error(dir, e))?;
+    let name = path.file_name().map(|n| n.to_string_lossy()).unwrap_or_default();
+    let tmp = dir.join(format!(".{name}.partial"));
+    std::fs::write(&tmp, svg).map_err(|e| write_error(&tmp, e))?;
+    std::fs::rename(&tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        write_error(path, e)
+    })?;
+    Ok(path.to_path_buf())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn document_title_is_escaped_and_first() {
+        let svg = render("a < b & c", (200, 100), |_| Ok(())).unwrap();
+        let doc = roxmltree::Document::parse(&svg).unwrap();
+        let first = doc.root_element().first_element_child().unwrap();
+        assert_eq!(first.tag_name().name(), "title");
+        assert_eq!(first.text(), Some("a < b & c"));
+    }
+
+    #[test]
+    fn tick_labels_are_short() {
+        assert_eq!(short_number(0.1), "0.1");
+        assert_eq!(short_number(2.0), "2");
+        assert_eq!(short_number(-0.0125), "-0.0125");
+        assert_eq!(short_number(1.5e-4), "1.5e-4");
+    }
+
+    #[test]
+    fn write_is_atomic_and_leaves_no_partial() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("sub/fig.svg");
+        write_svg(&path, "<svg/>").unwrap();
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), "<svg/>");
+        assert!(!dir.path().join("sub/.fig.svg.partial").exists());
+    }
+}

@@ -1,0 +1,150 @@
+//! Runs the `jump-chart` binary on files written here.
+
+use std::fs::File;
+use std::path::Path;
+use std::process::{Command, Output};
+use std::sync::Arc;
+
+use arrow::array::{ArrayRef, Float64Array, RecordBatch, StringArray};
+use arrow::datatypes::{Field, Schema};
+use parquet::arrow::ArrowWriter;
+use parquet::file::properties::WriterProperties;
+use parquet::format::KeyValue;
+
+fn jump_chart(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_jump-chart"))
+        .args(args)
+        .output()
+        .expect("binary runs")
+}
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+fn write(path: &Path, columns: Vec<(&str, ArrayRef)>, metadata: &[(&str, &str)]) {
+    std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+    let fields: Vec<Field> = columns
+        .iter()
+        .map(|(n, a)| Field::new(*n, a.data_type().clone(), true))
+        .collect();
+    let batch = RecordBatch::try_new(
+        Arc::new(Schema::new(fields)),
+        columns.into_iter().map(|(_, a)| a).collect(),
+    )
+    .unwrap();
+    let props = WriterProperties::builder()
+        .set_key_value_metadata(Some(
+            metadata
+                .iter()
+                .map(|(k, v)| KeyValue::new(k.to_string(), v.to_string()))
+                .collect(),
+        ))
+        .build();
+    let mut w = ArrowWriter::try_new(File::create(path).unwrap(), batch.schema(), Some(props)).unwrap();
+    w.write(&batch).unwrap();
+    w.close().unwrap();
+}
+
+/// A small probes table: eta_up and p at 0.07 m, 50 samples.
+fn write_probes(path: &Path, metadata: &[(&str, &str)]) {
+    let n = 50;
+    let mut signal = Vec::new();
+    let mut d = Vec::new();
+    let mut t = Vec::new();
+    let mut value = Vec::new();
+    for i in 0..n {
+        let ti = f64::from(i) * 0.1;
+        for (s, dd, v) in [("eta_up", None, 0.07 + 0.01 * ti.sin()), ("p", Some(0.07), 1500.0 + ti)] {
+            signal.push(s);
+            d.push(dd);
+            t.push(ti);
+            value.push(v);
+        }
+    }
+    write(
+        path,
+        vec![
+            ("signal", Arc::new(StringArray::from(signal)) as ArrayRef),
+            ("d", Arc::new(Float64Array::from(d))),
+            ("t", Arc::new(Float64Array::from(t))),
+            ("value", Arc::new(Float64Array::from(value))),
+        ],
+        metadata,
+    );
+}
+
+#[test]
+fn every_subcommand_has_help() {
+    for sub in ["validation", "regime"] {
+        let out = jump_chart(&[sub, "--help"]);
+        assert!(out.status.success(), "{sub}: {}", stderr(&out));
+        assert!(String::from_utf8_lossy(&out.stdout).contains("Usage"), "{sub}");
+    }
+}
+
+#[test]
+fn regime_marks_simulated_types_from_run_labels() {
+    let dir = tempfile::tempdir().unwrap();
+    let runs = dir.path().join("runs");
+    write_probes(&runs.join("T1a/probes.parquet"), &[("run_label", "B-wave")]);
+    write_probes(&runs.join("T4/probes.parquet"), &[("run_label", "A-jump")]);
+    let out_svg = dir.path().join("regime.svg");
+    let out = jump_chart(&[
+        "regime",
+        "--runs",
+        runs.to_str().unwrap(),
+        "-o",
+        out_svg.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let svg = std::fs::read_to_string(&out_svg).unwrap();
+    roxmltree::Document::parse(&svg).unwrap();
+    assert!(svg.contains("simulated: B-wave") && svg.contains("simulated: A-jump"));
+    assert!(!svg.contains("simulated: B-jump"));
+}
+
+#[test]
+fn regime_refuses_a_mistyped_column_naming_file_and_column() {
+    let dir = tempfile::tempdir().unwrap();
+    let probes = dir.path().join("runs/T2/probes.parquet");
+    write(
+        &probes,
+        vec![
+            ("signal", Arc::new(StringArray::from(vec!["p"])) as ArrayRef),
+            ("d", Arc::new(StringArray::from(vec!["0.07"]))),
+            ("t", Arc::new(Float64Array::from(vec![0.0]))),
+            ("value", Arc::new(Float64Array::from(vec![1.0]))),
+        ],
+        &[("run_label", "A-wave")],
+    );
+    let out_svg = dir.path().join("regime.svg");
+    let out = jump_chart(&[
+        "regime",
+        "--runs",
+        dir.path().join("runs").to_str().unwrap(),
+        "-o",
+        out_svg.to_str().unwrap(),
+    ]);
+    assert!(!out.status.success());
+    let err = stderr(&out);
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(err.contains("probes.parquet") && err.contains("column `d`"), "{err}");
+    assert!(!out_svg.exists());
+}
+
+#[test]
+fn regime_refuses_probes_without_a_run_label() {
+    let dir = tempfile::tempdir().unwrap();
+    write_probes(&dir.path().join("runs/T3/probes.parquet"), &[]);
+    let out_svg = dir.path().join("regime.svg");
+    let out = jump_chart(&[
+        "regime",
+        "--runs",
+        dir.path().join("runs").to_str().unwrap(),
+        "-o",
+        out_svg.to_str().unwrap(),
+    ]);
+    assert!(!out.status.success());
+    assert!(stderr(&out).contains("key `run_label`"), "{}", stderr(&out));
+}
