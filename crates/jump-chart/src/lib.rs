@@ -25,6 +25,7 @@ pub mod paper;
 pub mod probes;
 pub mod regime;
 pub mod runs;
+pub mod series;
 pub mod svg;
 pub mod table;
 pub mod validation_figure;

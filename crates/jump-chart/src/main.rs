@@ -38,6 +38,26 @@ enum Command {
         #[arg(short, long, value_name = "OUT.svg")]
         out: PathBuf,
     },
+    /// Time series of one run's probes: bed pressure (Figs 16, 18) and u, v
+    /// 0.01 m above the bed (Figs 20-23), one panel per station; surface
+    /// elevation up- and downstream; toe position; jump type per frame.
+    /// Writes pressure.svg, velocity_u.svg, velocity_v.svg, elevation.svg,
+    /// toe.svg and jump_type.svg into DIR, each when its signals exist.
+    Series {
+        /// probes.parquet (signal utf8, d f64 nullable, t f64 [s], value f64).
+        #[arg(value_name = "PROBES.parquet")]
+        probes: PathBuf,
+        /// Output folder.
+        #[arg(short, long, value_name = "DIR")]
+        out: PathBuf,
+        /// Prefix of every figure title, e.g. the test name T1.
+        #[arg(long, value_name = "TITLE")]
+        title: Option<String>,
+        /// Stations to draw [m], comma-separated; each must be in the file.
+        /// Default: the paper's 0.07, 0.10, 0.20 and 1.00 where present, else all.
+        #[arg(long = "d", value_name = "METRES", value_delimiter = ',')]
+        stations: Option<Vec<f64>>,
+    },
 }
 
 fn main() -> ExitCode {
@@ -63,6 +83,18 @@ fn real_main(command: Command) -> Result<()> {
             let simulated = jump_chart::runs::simulated_types(&runs, &names)?;
             let svg = jump_chart::regime::regime_svg(&jump_chart::regime::chart_tests(&simulated))?;
             wrote(jump_chart::svg::write_svg(&out, &svg)?);
+        }
+        Command::Series {
+            probes,
+            out,
+            title,
+            stations,
+        } => {
+            let probes = jump_chart::probes::read_probes(&probes)?;
+            for path in jump_chart::series::write_series_figures(&probes, &out, title.as_deref(), stations.as_deref())?
+            {
+                wrote(path);
+            }
         }
     }
     Ok(())

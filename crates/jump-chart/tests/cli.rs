@@ -76,7 +76,7 @@ fn write_probes(path: &Path, metadata: &[(&str, &str)]) {
 
 #[test]
 fn every_subcommand_has_help() {
-    for sub in ["validation", "regime"] {
+    for sub in ["validation", "regime", "series"] {
         let out = jump_chart(&[sub, "--help"]);
         assert!(out.status.success(), "{sub}: {}", stderr(&out));
         assert!(String::from_utf8_lossy(&out.stdout).contains("Usage"), "{sub}");
@@ -147,4 +147,41 @@ fn regime_refuses_probes_without_a_run_label() {
     ]);
     assert!(!out.status.success());
     assert!(stderr(&out).contains("key `run_label`"), "{}", stderr(&out));
+}
+
+#[test]
+fn series_draws_from_probes_and_refuses_a_missing_column() {
+    let dir = tempfile::tempdir().unwrap();
+    let probes = dir.path().join("probes.parquet");
+    write_probes(&probes, &[]);
+    let out_dir = dir.path().join("fig");
+    let args = [
+        "series",
+        probes.to_str().unwrap(),
+        "-o",
+        out_dir.to_str().unwrap(),
+        "--title",
+        "T2",
+    ];
+    let out = jump_chart(&args);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let svg = std::fs::read_to_string(out_dir.join("pressure.svg")).unwrap();
+    assert!(svg.contains("<title>T2: bed pressure p at distance d from the toe (Figs 16, 18)</title>"));
+    assert!(out_dir.join("elevation.svg").is_file() && !out_dir.join("toe.svg").exists());
+
+    let bad = dir.path().join("bad.parquet");
+    write(
+        &bad,
+        vec![
+            ("signal", Arc::new(StringArray::from(vec!["p"])) as ArrayRef),
+            ("d", Arc::new(Float64Array::from(vec![0.07]))),
+            ("t", Arc::new(Float64Array::from(vec![0.0]))),
+        ],
+        &[],
+    );
+    let out = jump_chart(&["series", bad.to_str().unwrap(), "-o", out_dir.to_str().unwrap()]);
+    assert!(!out.status.success());
+    let err = stderr(&out);
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(err.contains("bad.parquet: missing column `value`"), "{err}");
 }

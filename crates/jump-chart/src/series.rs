@@ -1,0 +1,304 @@
+//! Time series of one run's probes (Figs 16, 18 pressure; 20-23 velocity),
+//! plus the surface elevation up- and downstream, the toe position and the
+//! jump type over time.
+//!
+//! Files written into the output folder, each only when its signals exist:
+//! `pressure.svg`, `velocity_u.svg`, `velocity_v.svg` (one panel per
+//! station), `elevation.svg` (`eta_up` and `eta_down`), `toe.svg`,
+//! `jump_type.svg`.
+
+use std::path::{Path, PathBuf};
+
+use plotters::prelude::*;
+
+use crate::error::{Error, Result};
+use crate::paper::{frame_jump_type, JumpType, STATIONS};
+use crate::probes::{Probes, Series};
+use crate::svg::{line_panel, padded_range, render, titled, write_svg, Area, Axes, DrawResult, Line, COLOURS};
+use crate::table::{same_station, station_name};
+
+/// Figure width and the height of one panel [px].
+const WIDTH: u32 = 960;
+const PANEL_HEIGHT: u32 = 230;
+const TITLE_HEIGHT: u32 = 40;
+
+/// The stations to draw of a signal available at `available` \[m\]:
+/// `requested` ones (each must exist), else the paper's 7, 10, 20 and
+/// 100 cm where present, else all.
+pub fn select_stations(path: &Path, signal: &str, available: &[f64], requested: Option<&[f64]>) -> Result<Vec<f64>> {
+    if let Some(requested) = requested {
+        return requested
+            .iter()
+            .map(|&want| {
+                available
+                    .iter()
+                    .copied()
+                    .find(|&d| same_station(Some(d), Some(want)))
+                    .ok_or_else(|| Error::NoData {
+                        path: path.to_path_buf(),
+                        what: format!(
+                            "no `{signal}` at {} (stations: {})",
+                            station_name(Some(want)),
+                            list(available)
+                        ),
+                    })
+            })
+            .collect();
+    }
+    let paper: Vec<f64> = available
+        .iter()
+        .copied()
+        .filter(|&d| STATIONS.iter().any(|&s| same_station(Some(d), Some(s))))
+        .collect();
+    Ok(if paper.is_empty() { available.to_vec() } else { paper })
+}
+
+fn list(stations: &[f64]) -> String {
+    if stations.is_empty() {
+        return "none".to_string();
+    }
+    stations.iter().map(|d| format!("{d}")).collect::<Vec<_>>().join(", ")
+}
+
+/// A station as a panel caption, in cm like the paper.
+pub fn station_caption(d: f64) -> String {
+    format!("d = {} cm", crate::svg::short_number(d * 100.0))
+}
+
+fn points(s: &Series) -> Vec<(f64, f64)> {
+    s.t.iter().copied().zip(s.value.iter().copied()).collect()
+}
+
+/// One panel per station of a per-station signal.
+pub fn station_series_svg(title: &str, y_desc: &str, series: &[&Series]) -> Result<String> {
+    let panels: Vec<(Option<String>, &Series)> = series.iter().map(|s| (s.d.map(station_caption), *s)).collect();
+    panels_svg(title, y_desc, &panels)
+}
+
+/// One panel per series, stacked on a common time axis, each captioned.
+pub fn panels_svg(title: &str, y_desc: &str, panels: &[(Option<String>, &Series)]) -> Result<String> {
+    let n = panels.len().max(1) as u32;
+    let t_range = padded_range(panels.iter().flat_map(|(_, s)| s.t.iter().copied()), 0.0..1.0);
+    render(title, (WIDTH, TITLE_HEIGHT + n * PANEL_HEIGHT), |area| {
+        for (panel, (caption, s)) in area.split_evenly((panels.len().max(1), 1)).iter().zip(panels) {
+            let pts = points(s);
+            let axes = Axes {
+                caption: caption.clone(),
+                x_desc: "time t [s]",
+                y_desc,
+                x: t_range.clone(),
+                y: padded_range(s.value.iter().copied(), 0.0..1.0),
+            };
+            let line = Line {
+                label: s.signal.clone(),
+                points: &pts,
+                colour: COLOURS[0],
+            };
+            line_panel(panel, &axes, &[line])?;
+        }
+        Ok(())
+    })
+}
+
+/// The per-frame jump type as a step line against time.
+pub fn jump_type_svg(title: &str, series: &Series) -> Result<String> {
+    let mut steps = Vec::with_capacity(2 * series.t.len());
+    for (k, (&t, &c)) in series.t.iter().zip(&series.value).enumerate() {
+        if k > 0 {
+            steps.push((t, series.value[k - 1]));
+        }
+        steps.push((t, c));
+    }
+    let t_range = padded_range(series.t.iter().copied(), 0.0..1.0);
+    render(title, (WIDTH, TITLE_HEIGHT + PANEL_HEIGHT + 40), |area| {
+        draw_steps(area, t_range, &steps)
+    })
+}
+
+fn draw_steps(area: &Area, t_range: std::ops::Range<f64>, steps: &[(f64, f64)]) -> DrawResult {
+    let mut chart = ChartBuilder::on(area)
+        .margin(12)
+        .x_label_area_size(44)
+        .y_label_area_size(90)
+        .build_cartesian_2d(t_range, -0.5..2.5)?;
+    chart
+        .configure_mesh()
+        .x_desc("time t [s]")
+        .x_label_formatter(&|v| crate::svg::short_number(*v))
+        .y_desc("jump type")
+        .y_labels(3)
+        .y_label_formatter(&|v: &f64| {
+            let near = (v - v.round()).abs() < 1e-6;
+            match frame_jump_type(*v) {
+                Some(kind) if near => kind.name().to_string(),
+                _ => String::new(),
+            }
+        })
+        .draw()?;
+    chart.draw_series(LineSeries::new(steps.iter().copied(), COLOURS[0].stroke_width(2)))?;
+    Ok(())
+}
+
+/// Draws every series figure of `probes` into `dir`; `prefix` starts each
+/// title (the `--title` option), `stations` picks the panels.
+pub fn write_series_figures(
+    probes: &Probes,
+    dir: &Path,
+    prefix: Option<&str>,
+    stations: Option<&[f64]>,
+) -> Result<Vec<PathBuf>> {
+    let mut written = Vec::new();
+    let per_station = [
+        (
+            "p",
+            "pressure.svg",
+            "bed pressure p at distance d from the toe (Figs 16, 18)",
+            "p [Pa]",
+        ),
+        (
+            "u",
+            "velocity_u.svg",
+            "horizontal velocity u 0.01 m above the bed (Figs 20, 22)",
+            "u [m/s]",
+        ),
+        (
+            "v",
+            "velocity_v.svg",
+            "vertical velocity v 0.01 m above the bed (Figs 21, 23)",
+            "v [m/s]",
+        ),
+    ];
+    for (signal, file, what, y_desc) in per_station {
+        let available: Vec<f64> = probes.of_signal(signal).filter_map(|s| s.d).collect();
+        if available.is_empty() {
+            continue;
+        }
+        let chosen = select_stations(&probes.path, signal, &available, stations)?;
+        let series: Vec<&Series> = chosen.iter().filter_map(|&d| probes.get(signal, Some(d))).collect();
+        let svg = station_series_svg(&titled(prefix, what), y_desc, &series)?;
+        written.push(write_svg(&dir.join(file), &svg)?);
+    }
+    let elevation: Vec<(Option<String>, &Series)> = [
+        ("eta_up", "upstream of the jump (eta_up)"),
+        ("eta_down", "downstream of the jump (eta_down)"),
+    ]
+    .iter()
+    .filter_map(|(signal, caption)| probes.get(signal, None).map(|s| (Some(caption.to_string()), s)))
+    .collect();
+    if !elevation.is_empty() {
+        let title = titled(prefix, "free-surface elevation up- and downstream of the jump");
+        let svg = panels_svg(&title, "elevation eta [m]", &elevation)?;
+        written.push(write_svg(&dir.join("elevation.svg"), &svg)?);
+    }
+    if let Some(toe) = probes.get("toe_x", None) {
+        let title = titled(prefix, "jump toe position");
+        let svg = panels_svg(&title, "toe position x [m]", &[(None, toe)])?;
+        written.push(write_svg(&dir.join("toe.svg"), &svg)?);
+    }
+    if let Some(kind) = probes.get("jump_type", None) {
+        let title = titled(
+            prefix,
+            &format!(
+                "jump type per frame (0 {}, 1 {}, 2 {})",
+                JumpType::AJump,
+                JumpType::WaveJump,
+                JumpType::BJump
+            ),
+        );
+        written.push(write_svg(&dir.join("jump_type.svg"), &jump_type_svg(&title, kind)?)?);
+    }
+    if written.is_empty() {
+        return Err(Error::NoData {
+            path: probes.path.clone(),
+            what: "no series toe_x, eta_up, eta_down, p, u, v or jump_type to draw".to_string(),
+        });
+    }
+    Ok(written)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::probes::read_probes;
+    use crate::test_support::{probes_rows, write_long, Svg};
+
+    fn fixture(dir: &Path, stations: &[f64], n: usize) -> Probes {
+        let path = dir.join("probes.parquet");
+        write_long(
+            &path,
+            &probes_rows(stations, n),
+            "t",
+            "value",
+            &[("run_label", "B-wave")],
+        );
+        read_probes(&path).unwrap()
+    }
+
+    #[test]
+    fn writes_every_figure_with_titles_axes_and_all_samples() {
+        let dir = tempfile::tempdir().unwrap();
+        let probes = fixture(dir.path(), &[0.07, 0.10, 0.20, 0.50, 1.00], 40);
+        let out = dir.path().join("fig");
+        let written = write_series_figures(&probes, &out, Some("T1"), None).unwrap();
+        let names: Vec<String> = written
+            .iter()
+            .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+            .collect();
+        assert_eq!(
+            names,
+            [
+                "pressure.svg",
+                "velocity_u.svg",
+                "velocity_v.svg",
+                "elevation.svg",
+                "toe.svg",
+                "jump_type.svg"
+            ]
+        );
+
+        let p = Svg::read(&out.join("pressure.svg"));
+        p.assert_title("T1: bed pressure p at distance d from the toe (Figs 16, 18)");
+        p.assert_text("time t [s]");
+        p.assert_text("p [Pa]");
+        // The paper's four stations, 0.5 m left out; 40 samples each.
+        for caption in ["d = 7 cm", "d = 10 cm", "d = 20 cm", "d = 100 cm"] {
+            p.assert_text(caption);
+        }
+        assert!(!p.texts().iter().any(|t| t == "d = 50 cm"));
+        assert_eq!(p.polylines().iter().filter(|&&n| n == 40).count(), 4);
+
+        let e = Svg::read(&out.join("elevation.svg"));
+        e.assert_text("elevation eta [m]");
+        e.assert_text("upstream of the jump (eta_up)");
+        e.assert_text("downstream of the jump (eta_down)");
+        assert_eq!(e.polylines().iter().filter(|&&n| n == 40).count(), 2);
+
+        let j = Svg::read(&out.join("jump_type.svg"));
+        j.assert_text("B-jump");
+        j.assert_text("wave jump");
+        // A step line has two points per sample but the first.
+        assert_eq!(j.polylines().iter().filter(|&&n| n == 79).count(), 1);
+        assert!(!out.join(".pressure.svg.partial").exists());
+    }
+
+    #[test]
+    fn requested_stations_must_exist() {
+        let dir = tempfile::tempdir().unwrap();
+        let probes = fixture(dir.path(), &[0.07, 0.5], 5);
+        let out = dir.path().join("fig");
+        let svg = write_series_figures(&probes, &out, None, Some(&[0.5])).unwrap();
+        assert_eq!(svg.len(), 6);
+        let p = Svg::read(&out.join("pressure.svg"));
+        p.assert_title("bed pressure p at distance d from the toe (Figs 16, 18)");
+        p.assert_text("d = 50 cm");
+        assert_eq!(p.polylines().iter().filter(|&&n| n == 5).count(), 1);
+        let err = write_series_figures(&probes, &out, None, Some(&[0.3])).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            format!(
+                "{}: no `p` at d = 0.3 m (stations: 0.07, 0.5)",
+                dir.path().join("probes.parquet").display()
+            )
+        );
+    }
+}
