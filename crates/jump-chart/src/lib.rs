@@ -26,6 +26,8 @@ pub mod probes;
 pub mod regime;
 pub mod runs;
 pub mod series;
+pub mod spectra;
+pub mod stations;
 pub mod svg;
 pub mod table;
 pub mod validation_figure;

@@ -58,6 +58,30 @@ enum Command {
         #[arg(long = "d", value_name = "METRES", value_delimiter = ',')]
         stations: Option<Vec<f64>>,
     },
+    /// Amplitude spectra of one run on a 0-2 Hz axis with the dominant peak
+    /// marked: surface elevation up- and downstream (Figs 13, 14), bed
+    /// pressure per station (Figs 17, 19); and r(p,u), r(p,v), r(u,v)
+    /// against d (Figs 24, 25). Writes elevation_spectra.svg,
+    /// pressure_spectra.svg and correlation.svg into DIR.
+    Spectra {
+        /// spectra.parquet (signal, d, f [Hz], amplitude).
+        #[arg(value_name = "SPECTRA.parquet")]
+        spectra: PathBuf,
+        /// stats.parquet (quantity, signal, d, value).
+        #[arg(value_name = "STATS.parquet")]
+        stats: PathBuf,
+        /// Output folder.
+        #[arg(short, long, value_name = "DIR")]
+        out: PathBuf,
+        /// Prefix of every figure title, e.g. the test name T1.
+        #[arg(long, value_name = "TITLE")]
+        title: Option<String>,
+        /// Pressure stations to draw [m], comma-separated; each must be in
+        /// the file. Default: the paper's 0.07, 0.10, 0.20 and 1.00 where
+        /// present, else all.
+        #[arg(long = "d", value_name = "METRES", value_delimiter = ',')]
+        stations: Option<Vec<f64>>,
+    },
 }
 
 fn main() -> ExitCode {
@@ -93,6 +117,25 @@ fn real_main(command: Command) -> Result<()> {
             let probes = jump_chart::probes::read_probes(&probes)?;
             for path in jump_chart::series::write_series_figures(&probes, &out, title.as_deref(), stations.as_deref())?
             {
+                wrote(path);
+            }
+        }
+        Command::Spectra {
+            spectra,
+            stats,
+            out,
+            title,
+            stations,
+        } => {
+            let spectra = jump_chart::analysis_tables::read_spectra(&spectra)?;
+            let stats = jump_chart::analysis_tables::read_stats(&stats)?;
+            for path in jump_chart::spectra::write_spectra_figures(
+                &spectra,
+                &stats,
+                &out,
+                title.as_deref(),
+                stations.as_deref(),
+            )? {
                 wrote(path);
             }
         }

@@ -139,9 +139,10 @@ pub fn line_panel(area: &Area, axes: &Axes, lines: &[Line]) -> DrawResult {
     Ok(())
 }
 
-/// A tick label without trailing noise: `0.1`, `2`, `1.5e-4`.
+/// A tick label without trailing noise: `0.1`, `2`, `1.5e-4`; rounding
+/// residue below 1e-12 (a tick meant to be 0) reads `0`.
 pub fn short_number(v: f64) -> String {
-    if v == 0.0 {
+    if v.abs() < 1e-12 {
         return "0".to_string();
     }
     let a = v.abs();
@@ -210,6 +211,7 @@ mod tests {
         assert_eq!(short_number(2.0), "2");
         assert_eq!(short_number(-0.0125), "-0.0125");
         assert_eq!(short_number(1.5e-4), "1.5e-4");
+        assert_eq!(short_number(-2.2e-16), "0");
     }
 
     #[test]

@@ -79,9 +79,22 @@ impl Svg {
         self.polylines().into_iter().filter(|&n| n >= points).count()
     }
 
+    /// Point counts of the `<polyline>`s stroked in `colour`, ascending.
+    pub fn polylines_coloured(&self, colour: RGBColor) -> Vec<usize> {
+        let hex = hex(colour);
+        let mut counts: Vec<usize> = self.with_doc(|d| {
+            d.descendants()
+                .filter(|n| n.has_tag_name("polyline") && n.attribute("stroke") == Some(&hex))
+                .map(|n| n.attribute("points").unwrap_or("").split_whitespace().count())
+                .collect()
+        });
+        counts.sort_unstable();
+        counts
+    }
+
     /// Elements whose fill or stroke is `colour`.
     pub fn count_coloured(&self, colour: RGBColor) -> usize {
-        let hex = format!("#{:02X}{:02X}{:02X}", colour.0, colour.1, colour.2);
+        let hex = hex(colour);
         self.with_doc(|d| {
             d.descendants()
                 .filter(|n| n.is_element() && !n.has_tag_name("text"))
@@ -89,6 +102,10 @@ impl Svg {
                 .count()
         })
     }
+}
+
+fn hex(colour: RGBColor) -> String {
+    format!("#{:02X}{:02X}{:02X}", colour.0, colour.1, colour.2)
 }
 
 /// A column of a fixture.

@@ -76,7 +76,7 @@ fn write_probes(path: &Path, metadata: &[(&str, &str)]) {
 
 #[test]
 fn every_subcommand_has_help() {
-    for sub in ["validation", "regime", "series"] {
+    for sub in ["validation", "regime", "series", "spectra"] {
         let out = jump_chart(&[sub, "--help"]);
         assert!(out.status.success(), "{sub}: {}", stderr(&out));
         assert!(String::from_utf8_lossy(&out.stdout).contains("Usage"), "{sub}");
@@ -184,4 +184,80 @@ fn series_draws_from_probes_and_refuses_a_missing_column() {
     let err = stderr(&out);
     assert_eq!(err.trim().lines().count(), 1, "{err}");
     assert!(err.contains("bad.parquet: missing column `value`"), "{err}");
+}
+
+/// A spectra table: eta_up and p at 0.07 m, 0.1 Hz bins to 3 Hz.
+fn write_spectra(path: &Path) {
+    let mut signal = Vec::new();
+    let mut d = Vec::new();
+    let mut f = Vec::new();
+    let mut amplitude = Vec::new();
+    for k in 0..=30 {
+        for (s, dd) in [("eta_up", None), ("p", Some(0.07))] {
+            signal.push(s);
+            d.push(dd);
+            f.push(0.1 * f64::from(k));
+            amplitude.push(if k == 1 { 1.0 } else { 0.1 });
+        }
+    }
+    write(
+        path,
+        vec![
+            ("signal", Arc::new(StringArray::from(signal)) as ArrayRef),
+            ("d", Arc::new(Float64Array::from(d))),
+            ("f", Arc::new(Float64Array::from(f))),
+            ("amplitude", Arc::new(Float64Array::from(amplitude))),
+        ],
+        &[],
+    );
+}
+
+fn write_stats(path: &Path, value_as_text: bool) {
+    let value: ArrayRef = if value_as_text {
+        Arc::new(StringArray::from(vec!["0.1", "-0.7"]))
+    } else {
+        Arc::new(Float64Array::from(vec![0.1, -0.7]))
+    };
+    write(
+        path,
+        vec![
+            (
+                "quantity",
+                Arc::new(StringArray::from(vec!["peak_f", "r(p,u)"])) as ArrayRef,
+            ),
+            ("signal", Arc::new(StringArray::from(vec!["eta_up", "p,u"]))),
+            ("d", Arc::new(Float64Array::from(vec![None, Some(0.07)]))),
+            ("value", value),
+        ],
+        &[],
+    );
+}
+
+#[test]
+fn spectra_draws_and_refuses_a_mistyped_stats_column() {
+    let dir = tempfile::tempdir().unwrap();
+    let spectra = dir.path().join("spectra.parquet");
+    let stats = dir.path().join("stats.parquet");
+    write_spectra(&spectra);
+    write_stats(&stats, false);
+    let out_dir = dir.path().join("fig");
+    let (s, t, o) = (
+        spectra.to_str().unwrap(),
+        stats.to_str().unwrap(),
+        out_dir.to_str().unwrap(),
+    );
+    let out = jump_chart(&["spectra", s, t, "-o", o, "--title", "T1"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    for file in ["elevation_spectra.svg", "pressure_spectra.svg", "correlation.svg"] {
+        let svg = std::fs::read_to_string(out_dir.join(file)).unwrap();
+        roxmltree::Document::parse(&svg).unwrap();
+        assert!(svg.contains("<title>T1: "), "{file}");
+    }
+
+    write_stats(&stats, true);
+    let out = jump_chart(&["spectra", s, t, "-o", o]);
+    assert!(!out.status.success());
+    let err = stderr(&out);
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(err.contains("stats.parquet: column `value` has type Utf8"), "{err}");
 }
