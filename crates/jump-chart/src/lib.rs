@@ -20,6 +20,7 @@
 //! through a temporary file and a rename ([`svg::write_svg`]).
 
 pub mod analysis_tables;
+pub mod compare;
 pub mod error;
 pub mod paper;
 pub mod probes;

@@ -82,6 +82,26 @@ enum Command {
         #[arg(long = "d", value_name = "METRES", value_delimiter = ',')]
         stations: Option<Vec<f64>>,
     },
+    /// Spectra of several runs overlaid, one signal at one station, 0-2 Hz
+    /// (Fig. 9: T1a against T1b at 26 cm; the resolution study).
+    Compare {
+        /// A run's legend label and its spectra.parquet; give it once per run.
+        #[arg(long = "label", num_args = 2, value_names = ["NAME", "SPECTRA.parquet"], required = true,
+              action = clap::ArgAction::Append)]
+        label: Vec<String>,
+        /// Signal to compare (p, u, v, eta_up, eta_down, toe_x).
+        #[arg(long, default_value = "p")]
+        signal: String,
+        /// Station [m]; leave out for signals without one (eta_up, eta_down, toe_x).
+        #[arg(long = "d", value_name = "METRES")]
+        d: Option<f64>,
+        /// Figure title. Default: "amplitude spectra of SIGNAL at d = .. cm: NAME, NAME".
+        #[arg(long)]
+        title: Option<String>,
+        /// Output SVG.
+        #[arg(short, long, value_name = "OUT.svg")]
+        out: PathBuf,
+    },
 }
 
 fn main() -> ExitCode {
@@ -138,6 +158,23 @@ fn real_main(command: Command) -> Result<()> {
             )? {
                 wrote(path);
             }
+        }
+        Command::Compare {
+            label,
+            signal,
+            d,
+            title,
+            out,
+        } => {
+            let runs: Vec<(String, PathBuf)> = label
+                .chunks(2)
+                .map(|pair| (pair[0].clone(), PathBuf::from(&pair[1])))
+                .collect();
+            let loaded = jump_chart::compare::load_runs(&runs, &signal, d)?;
+            let names: Vec<&str> = runs.iter().map(|(l, _)| l.as_str()).collect();
+            let title = title.unwrap_or_else(|| jump_chart::compare::default_title(&signal, d, &names));
+            let svg = jump_chart::compare::compare_svg(&title, &signal, &loaded)?;
+            wrote(jump_chart::svg::write_svg(&out, &svg)?);
         }
     }
     Ok(())

@@ -76,7 +76,7 @@ fn write_probes(path: &Path, metadata: &[(&str, &str)]) {
 
 #[test]
 fn every_subcommand_has_help() {
-    for sub in ["validation", "regime", "series", "spectra"] {
+    for sub in ["validation", "regime", "series", "spectra", "compare"] {
         let out = jump_chart(&[sub, "--help"]);
         assert!(out.status.success(), "{sub}: {}", stderr(&out));
         assert!(String::from_utf8_lossy(&out.stdout).contains("Usage"), "{sub}");
@@ -260,4 +260,29 @@ fn spectra_draws_and_refuses_a_mistyped_stats_column() {
     let err = stderr(&out);
     assert_eq!(err.trim().lines().count(), 1, "{err}");
     assert!(err.contains("stats.parquet: column `value` has type Utf8"), "{err}");
+}
+
+#[test]
+fn compare_overlays_runs_and_names_a_missing_station() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (dir.path().join("a.parquet"), dir.path().join("b.parquet"));
+    write_spectra(&a);
+    write_spectra(&b);
+    let out_svg = dir.path().join("cmp.svg");
+    let (a, b, o) = (a.to_str().unwrap(), b.to_str().unwrap(), out_svg.to_str().unwrap());
+    let out = jump_chart(&[
+        "compare", "--label", "T1a", a, "--label", "T1b", b, "--signal", "p", "--d", "0.07", "-o", o,
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let svg = std::fs::read_to_string(&out_svg).unwrap();
+    assert!(
+        svg.contains("<title>amplitude spectra of p at d = 7 cm: T1a, T1b</title>"),
+        "{svg}"
+    );
+
+    let out = jump_chart(&["compare", "--label", "T1a", a, "--signal", "p", "--d", "0.26", "-o", o]);
+    assert!(!out.status.success());
+    let err = stderr(&out);
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(err.contains("a.parquet: no spectrum of `p` at d = 0.26 m"), "{err}");
 }
