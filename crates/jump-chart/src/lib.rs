@@ -22,11 +22,14 @@
 pub mod analysis_tables;
 pub mod compare;
 pub mod error;
+pub mod frames;
+pub mod geometry;
 pub mod paper;
 pub mod probes;
 pub mod regime;
 pub mod runs;
 pub mod series;
+pub mod snapshots;
 pub mod spectra;
 pub mod stations;
 pub mod svg;

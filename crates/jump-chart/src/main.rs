@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use anyhow::Result;
+use anyhow::{bail, Result};
 use clap::{Parser, Subcommand};
 
 /// SVG figures for the SPH hydraulic-jump study (De Padova, Mossa &
@@ -102,6 +102,28 @@ enum Command {
         #[arg(short, long, value_name = "OUT.svg")]
         out: PathBuf,
     },
+    /// Vorticity snapshots (Figs 5-8, 10-12): the particles of the frame
+    /// nearest each requested time, coloured by vorticity on a fixed
+    /// symmetric scale (blue clockwise, negative), with a colour bar, the
+    /// walls from the frames metadata key `geometry`, x and y at equal
+    /// scale. Writes DIR/vorticity_t<T>s.svg per time.
+    Snapshots {
+        /// frames.parquet (t, x, y, vort are read).
+        #[arg(value_name = "FRAMES.parquet")]
+        frames: PathBuf,
+        /// Times [s], comma-separated; the nearest frame of each is drawn.
+        #[arg(long, value_name = "SECONDS", value_delimiter = ',', required = true)]
+        times: Vec<f64>,
+        /// Output folder.
+        #[arg(short, long, value_name = "DIR")]
+        out: PathBuf,
+        /// Half-range of the colour scale [1/s]; the same for every snapshot.
+        #[arg(long, value_name = "PER_SECOND", default_value_t = jump_chart::snapshots::DEFAULT_RANGE)]
+        vort_range: f64,
+        /// Prefix of every figure title, e.g. the test name T1a.
+        #[arg(long, value_name = "TITLE")]
+        title: Option<String>,
+    },
 }
 
 fn main() -> ExitCode {
@@ -175,6 +197,37 @@ fn real_main(command: Command) -> Result<()> {
             let title = title.unwrap_or_else(|| jump_chart::compare::default_title(&signal, d, &names));
             let svg = jump_chart::compare::compare_svg(&title, &signal, &loaded)?;
             wrote(jump_chart::svg::write_svg(&out, &svg)?);
+        }
+        Command::Snapshots {
+            frames,
+            times,
+            out,
+            vort_range,
+            title,
+        } => {
+            if !(vort_range.is_finite() && vort_range > 0.0) {
+                bail!("invalid option: --vort-range must be a positive number of 1/s, not {vort_range}");
+            }
+            let snapshots = jump_chart::frames::read_snapshots(&frames, &times)?;
+            let geometry = jump_chart::snapshots::frames_geometry(&snapshots)?.unwrap_or_else(|| {
+                eprintln!(
+                    "jump-chart: note: {}: no `geometry` key-value metadata, walls not drawn",
+                    frames.display()
+                );
+                Default::default()
+            });
+            for s in &snapshots.snapshots {
+                if (s.t - s.requested).abs() > 1e-9 {
+                    eprintln!(
+                        "jump-chart: note: t = {} s: nearest frame is t = {} s",
+                        s.requested, s.t
+                    );
+                }
+            }
+            let prefix = title.as_deref();
+            for path in jump_chart::snapshots::write_snapshots(&snapshots, &geometry, &out, prefix, vort_range)? {
+                wrote(path);
+            }
         }
     }
     Ok(())

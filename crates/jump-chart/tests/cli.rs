@@ -76,7 +76,7 @@ fn write_probes(path: &Path, metadata: &[(&str, &str)]) {
 
 #[test]
 fn every_subcommand_has_help() {
-    for sub in ["validation", "regime", "series", "spectra", "compare"] {
+    for sub in ["validation", "regime", "series", "spectra", "compare", "snapshots"] {
         let out = jump_chart(&[sub, "--help"]);
         assert!(out.status.success(), "{sub}: {}", stderr(&out));
         assert!(String::from_utf8_lossy(&out.stdout).contains("Usage"), "{sub}");
@@ -285,4 +285,39 @@ fn compare_overlays_runs_and_names_a_missing_station() {
     let err = stderr(&out);
     assert_eq!(err.trim().lines().count(), 1, "{err}");
     assert!(err.contains("a.parquet: no spectrum of `p` at d = 0.26 m"), "{err}");
+}
+
+#[test]
+fn snapshots_draw_the_nearest_frames_and_check_the_range() {
+    let dir = tempfile::tempdir().unwrap();
+    let frames = dir.path().join("frames.parquet");
+    let n = 6;
+    let t: Vec<f64> = (0..n).map(|i| if i < 3 { 5.0 } else { 10.0 }).collect();
+    let x: Vec<f64> = (0..n).map(|i| 0.1 * f64::from(i)).collect();
+    write(
+        &frames,
+        vec![
+            ("t", Arc::new(Float64Array::from(t)) as ArrayRef),
+            ("x", Arc::new(Float64Array::from(x.clone()))),
+            ("y", Arc::new(Float64Array::from(vec![0.05; 6]))),
+            ("vort", Arc::new(Float64Array::from(x))),
+        ],
+        &[("geometry", r#"{"walls":[{"points":[[0,0],[1,0]],"slip":"no_slip"}]}"#)],
+    );
+    let out_dir = dir.path().join("snap");
+    let (f, o) = (frames.to_str().unwrap(), out_dir.to_str().unwrap());
+    let out = jump_chart(&["snapshots", f, "--times", "6,9", "-o", o, "--vort-range", "20"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("t = 6 s: nearest frame is t = 5 s"),
+        "{}",
+        stderr(&out)
+    );
+    let svg = std::fs::read_to_string(out_dir.join("vorticity_t9s.svg")).unwrap();
+    assert!(svg.contains("<title>vorticity at t = 10.00 s</title>"));
+    assert_eq!(svg.matches("<circle").count(), 3);
+
+    let out = jump_chart(&["snapshots", f, "--times", "6", "-o", o, "--vort-range", "0"]);
+    assert!(!out.status.success());
+    assert!(stderr(&out).contains("--vort-range"), "{}", stderr(&out));
 }
