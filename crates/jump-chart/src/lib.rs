@@ -27,6 +27,7 @@ pub mod geometry;
 pub mod paper;
 pub mod probes;
 pub mod regime;
+pub mod report;
 pub mod runs;
 pub mod series;
 pub mod snapshots;

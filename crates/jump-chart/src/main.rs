@@ -124,6 +124,24 @@ enum Command {
         #[arg(long, value_name = "TITLE")]
         title: Option<String>,
     },
+    /// The paper report: OUT/results.csv (quantity, test, paper, project)
+    /// and OUT/REPORT.md with every number of DIGEST.md "Results to
+    /// reproduce" beside the project's, the runs' wall time and particle
+    /// count, the validation ladder, and the SVGs found under OUT. Reads
+    /// RUNS/<case>/run.json, probes.parquet (metadata) and stats.parquet for
+    /// T1..T7, T1a, T1b, T1-dx015, T1-dx005 (T1 is T1a); a missing case or
+    /// file shows as "not run" and never fails the report.
+    Report {
+        /// The runs folder (runs/<case>/...).
+        #[arg(long, value_name = "DIR", default_value = "runs")]
+        runs: PathBuf,
+        /// The validation ladder's summary.csv (absent: "not run").
+        #[arg(long, value_name = "CSV", default_value = "reports/validation/summary.csv")]
+        validation: PathBuf,
+        /// Output folder (and where the figures are looked for).
+        #[arg(short, long, value_name = "DIR", default_value = "reports/paper")]
+        out: PathBuf,
+    },
 }
 
 fn main() -> ExitCode {
@@ -228,6 +246,17 @@ fn real_main(command: Command) -> Result<()> {
             for path in jump_chart::snapshots::write_snapshots(&snapshots, &geometry, &out, prefix, vort_range)? {
                 wrote(path);
             }
+        }
+        Command::Report { runs, validation, out } => {
+            let command = format!(
+                "jump-chart report --runs {} --validation {} -o {}",
+                runs.display(),
+                validation.display(),
+                out.display()
+            );
+            let paths = jump_chart::report::write_report(&runs, &validation, &out, &command)?;
+            wrote(paths.results);
+            wrote(paths.report);
         }
     }
     Ok(())

@@ -21,6 +21,23 @@ pub fn aliases(case: &str) -> Vec<&str> {
     }
 }
 
+/// The folder of `case` under the first of `dirs` that has one (by
+/// [`aliases`]), or a folder of `dirs` named like the case.
+pub fn find_case_dir(dirs: &[PathBuf], case: &str) -> Option<PathBuf> {
+    for name in aliases(case) {
+        for dir in dirs {
+            let nested = dir.join(name);
+            if nested.is_dir() {
+                return Some(nested);
+            }
+            if dir.file_name().is_some_and(|n| n == name) && dir.is_dir() {
+                return Some(dir.clone());
+            }
+        }
+    }
+    None
+}
+
 /// The path of `file` of `case` under the first of `dirs` that has it.
 pub fn find_case_file(dirs: &[PathBuf], case: &str, file: &str) -> Option<PathBuf> {
     for name in aliases(case) {

@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use anyhow::{anyhow, bail, Context, Result};
+use crate::error::{Error, Result};
 
 /// One row of the validation summary.
 #[derive(Debug, Clone, PartialEq)]
@@ -24,18 +24,25 @@ pub struct SummaryRow {
 /// Parse the summary CSV at `path`; the header must name the columns
 /// `case, spacing, particles, steps, wall_s, metric, error`.
 pub fn read_summary(path: &Path) -> Result<Vec<SummaryRow>> {
-    let text = std::fs::read_to_string(path).with_context(|| format!("{}: cannot read", path.display()))?;
+    let text_error = |message: String| Error::Text {
+        path: path.to_path_buf(),
+        message,
+    };
+    let text = std::fs::read_to_string(path).map_err(|error| Error::Open {
+        path: path.to_path_buf(),
+        error,
+    })?;
     let mut lines = text.lines();
     let header: Vec<&str> = lines
         .next()
-        .ok_or_else(|| anyhow!("{}: empty file", path.display()))?
+        .ok_or_else(|| text_error("empty file".to_string()))?
         .split(',')
         .collect();
     let col = |name: &str| {
         header
             .iter()
             .position(|h| h.trim() == name)
-            .ok_or_else(|| anyhow!("{}: missing column `{name}`", path.display()))
+            .ok_or_else(|| text_error(format!("missing column `{name}`")))
     };
     let (c_case, c_dx, c_n, c_wall, c_metric, c_err) = (
         col("case")?,
@@ -51,18 +58,17 @@ pub fn read_summary(path: &Path) -> Result<Vec<SummaryRow>> {
             continue;
         }
         let f: Vec<&str> = line.split(',').collect();
-        if f.len() < header.len() - 1 {
-            bail!("{}: line {}: expected {} fields", path.display(), k + 2, header.len());
+        let needed = [c_case, c_dx, c_n, c_wall, c_metric, c_err]
+            .into_iter()
+            .max()
+            .unwrap_or(0);
+        if f.len() <= needed {
+            return Err(text_error(format!("line {}: expected {} fields", k + 2, header.len())));
         }
         let num = |c: usize, name: &str| {
-            f[c].trim().parse::<f64>().map_err(|_| {
-                anyhow!(
-                    "{}: line {}: column `{name}`: not a number: {}",
-                    path.display(),
-                    k + 2,
-                    f[c]
-                )
-            })
+            f[c].trim()
+                .parse::<f64>()
+                .map_err(|_| text_error(format!("line {}: column `{name}`: not a number: {}", k + 2, f[c])))
         };
         rows.push(SummaryRow {
             case: f[c_case].trim().to_string(),

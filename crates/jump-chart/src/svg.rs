@@ -170,9 +170,14 @@ pub fn padded_range(values: impl Iterator<Item = f64>, fallback: std::ops::Range
     lo - pad..hi + pad
 }
 
-/// Writes `svg` to `path` through `.NAME.partial` beside it and a rename,
-/// creating the parent folder.
+/// Writes a figure; see [`write_atomic`].
 pub fn write_svg(path: &Path, svg: &str) -> Result<PathBuf> {
+    write_atomic(path, svg)
+}
+
+/// Writes `text` to `path` through `.NAME.partial` beside it and a rename,
+/// creating the parent folder, so a reader never sees half a file.
+pub fn write_atomic(path: &Path, text: &str) -> Result<PathBuf> {
     let write_error = |p: &Path, e: std::io::Error| Error::Write {
         path: p.to_path_buf(),
         message: one_line(e),
@@ -184,7 +189,7 @@ pub fn write_svg(path: &Path, svg: &str) -> Result<PathBuf> {
     std::fs::create_dir_all(dir).map_err(|e| write_error(dir, e))?;
     let name = path.file_name().map(|n| n.to_string_lossy()).unwrap_or_default();
     let tmp = dir.join(format!(".{name}.partial"));
-    std::fs::write(&tmp, svg).map_err(|e| write_error(&tmp, e))?;
+    std::fs::write(&tmp, text).map_err(|e| write_error(&tmp, e))?;
     std::fs::rename(&tmp, path).map_err(|e| {
         let _ = std::fs::remove_file(&tmp);
         write_error(path, e)

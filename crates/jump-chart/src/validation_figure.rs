@@ -2,19 +2,11 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
 use plotters::prelude::*;
 
+use crate::error::Result;
 use crate::summary::SummaryRow;
-
-const COLOURS: [RGBColor; 6] = [
-    RGBColor(31, 119, 180),
-    RGBColor(214, 39, 40),
-    RGBColor(44, 160, 44),
-    RGBColor(148, 103, 189),
-    RGBColor(255, 127, 14),
-    RGBColor(23, 190, 207),
-];
+use crate::svg::{render, write_svg, COLOURS};
 
 /// Draw the figure of `case` from `rows` as SVG text.
 pub fn error_against_wall_time(case: &str, rows: &[SummaryRow]) -> Result<String> {
@@ -22,10 +14,7 @@ pub fn error_against_wall_time(case: &str, rows: &[SummaryRow]) -> Result<String
         .iter()
         .filter(|r| r.case == case && r.error > 0.0 && r.wall_s > 0.0)
         .collect();
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (720, 480)).into_drawing_area();
-        root.fill(&WHITE)?;
+    render(&format!("{case}: error against run time"), (720, 480), |root| {
         let (mut t0, mut t1, mut e0, mut e1) = (f64::INFINITY, 0.0f64, f64::INFINITY, 0.0f64);
         for r in &rows {
             t0 = t0.min(r.wall_s);
@@ -36,8 +25,7 @@ pub fn error_against_wall_time(case: &str, rows: &[SummaryRow]) -> Result<String
         if rows.is_empty() {
             (t0, t1, e0, e1) = (0.1, 10.0, 1e-3, 1.0);
         }
-        let mut chart = ChartBuilder::on(&root)
-            .caption(format!("{case}: error against run time"), ("sans-serif", 22))
+        let mut chart = ChartBuilder::on(root)
             .margin(14)
             .x_label_area_size(48)
             .y_label_area_size(70)
@@ -49,7 +37,6 @@ pub fn error_against_wall_time(case: &str, rows: &[SummaryRow]) -> Result<String
             .y_label_formatter(&|v| format!("{v:.0e}"))
             .draw()?;
         let mut metrics: Vec<&str> = rows.iter().map(|r| r.metric.as_str()).collect();
-        metrics.dedup();
         metrics.sort();
         metrics.dedup();
         for (k, metric) in metrics.iter().enumerate() {
@@ -77,27 +64,24 @@ pub fn error_against_wall_time(case: &str, rows: &[SummaryRow]) -> Result<String
             .border_style(BLACK)
             .background_style(WHITE.mix(0.8))
             .draw()?;
-        root.present()?;
-    }
-    Ok(svg)
+        Ok(())
+    })
 }
 
 /// Write `DIR/<case>_error_vs_wall.svg` for every case in `rows`.
 pub fn write_validation_figures(rows: &[SummaryRow], dir: &Path) -> Result<Vec<PathBuf>> {
-    std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create", dir.display()))?;
     let mut cases: Vec<&str> = rows.iter().map(|r| r.case.as_str()).collect();
     cases.sort();
     cases.dedup();
-    let mut out = Vec::new();
-    for case in cases {
-        let svg = error_against_wall_time(case, rows)?;
-        let path = dir.join(format!("{case}_error_vs_wall.svg"));
-        let tmp = dir.join(format!(".{case}_error_vs_wall.svg.partial"));
-        std::fs::write(&tmp, svg).with_context(|| format!("{}: cannot write", tmp.display()))?;
-        std::fs::rename(&tmp, &path)?;
-        out.push(path);
-    }
-    Ok(out)
+    cases
+        .into_iter()
+        .map(|case| {
+            write_svg(
+                &dir.join(format!("{case}_error_vs_wall.svg")),
+                &error_against_wall_time(case, rows)?,
+            )
+        })
+        .collect()
 }
 
 #[cfg(test)]

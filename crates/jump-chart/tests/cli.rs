@@ -76,7 +76,15 @@ fn write_probes(path: &Path, metadata: &[(&str, &str)]) {
 
 #[test]
 fn every_subcommand_has_help() {
-    for sub in ["validation", "regime", "series", "spectra", "compare", "snapshots"] {
+    for sub in [
+        "validation",
+        "regime",
+        "series",
+        "spectra",
+        "compare",
+        "snapshots",
+        "report",
+    ] {
         let out = jump_chart(&[sub, "--help"]);
         assert!(out.status.success(), "{sub}: {}", stderr(&out));
         assert!(String::from_utf8_lossy(&out.stdout).contains("Usage"), "{sub}");
@@ -320,4 +328,24 @@ fn snapshots_draw_the_nearest_frames_and_check_the_range() {
     let out = jump_chart(&["snapshots", f, "--times", "6", "-o", o, "--vort-range", "0"]);
     assert!(!out.status.success());
     assert!(stderr(&out).contains("--vort-range"), "{}", stderr(&out));
+}
+
+#[test]
+fn report_succeeds_with_no_runs_at_all() {
+    let dir = tempfile::tempdir().unwrap();
+    let out_dir = dir.path().join("reports/paper");
+    let runs = dir.path().join("runs");
+    let validation = dir.path().join("reports/validation/summary.csv");
+    let (r, v, o) = (
+        runs.to_str().unwrap(),
+        validation.to_str().unwrap(),
+        out_dir.to_str().unwrap(),
+    );
+    let out = jump_chart(&["report", "--runs", r, "--validation", v, "-o", o]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let csv = std::fs::read_to_string(out_dir.join("results.csv")).unwrap();
+    assert!(csv.starts_with("quantity,test,paper,project\n"));
+    assert!(csv.contains("jump type,T4,A-jump,not run\n"), "{csv}");
+    let md = std::fs::read_to_string(out_dir.join("REPORT.md")).unwrap();
+    assert!(md.contains("| A2/A1 eta_up | T1 | 0.105 | not run |"), "{md}");
 }
