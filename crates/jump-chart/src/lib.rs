@@ -18,24 +18,43 @@
 //! or mistyped column is one [`Error`] line naming file and column) into
 //! [`probes`], [`analysis_tables`] and [`frames`]. Every figure is written
 //! through a temporary file and a rename ([`svg::write_svg`]).
+//!
+//! ```
+//! use jump_chart::regime::{a_jump_limit, chart_tests, regime_svg};
+//!
+//! // T1 of Table 1: F1 = 3.29, s/y1 = 0.91 -> A-jump limit yt/y1 = 5.22.
+//! assert!((a_jump_limit(3.29, 0.91).unwrap() - 5.22).abs() < 0.02);
+//! // The regime chart with the observed types only (no runs yet).
+//! let svg = regime_svg(&chart_tests(&[])).unwrap();
+//! assert!(svg.contains("<title>Regime chart at an abrupt drop"));
+//! ```
 
-pub mod analysis_tables;
+// Figures, one module per family.
 pub mod compare;
-pub mod error;
-pub mod frames;
-pub mod geometry;
-pub mod paper;
-pub mod probes;
 pub mod regime;
-pub mod report;
-pub mod runs;
 pub mod series;
 pub mod snapshots;
 pub mod spectra;
-pub mod stations;
-pub mod svg;
-pub mod table;
 pub mod validation_figure;
+
+// The report beside the paper.
+pub mod report;
+
+// Inputs: checked Parquet reading and what each file holds.
+pub mod analysis_tables;
+pub mod frames;
+pub mod geometry;
+pub mod probes;
+pub mod runs;
+pub mod stations;
+pub mod table;
+
+// The paper's numbers (Table 1, Tables 2-3, stations) with their source.
+pub mod paper;
+
+// Plumbing: errors, SVG rendering and atomic writes.
+pub mod error;
+pub mod svg;
 
 mod summary;
 
@@ -45,5 +64,4 @@ pub use summary::{read_summary, SummaryRow};
 pub use validation_figure::{error_against_wall_time, write_validation_figures};
 
 #[cfg(test)]
-#[allow(dead_code)] // helpers land ahead of the figures that use them
 pub(crate) mod test_support;
