@@ -136,39 +136,51 @@ impl GhostWalls {
         })
     }
 
-    /// Distance to, and the first of, the nearest segments.
+    /// Distance to the nearest segment, and that segment. Where several are
+    /// equally near (the shared end point of a corner), the one that `x` is
+    /// furthest behind wins: at a concave corner the solid is behind either
+    /// face, and at a convex one equally near faces agree on the side.
     fn nearest_segment(&self, x: Vec2) -> Option<(Real, &Segment)> {
-        let mut best: Option<(Real, &Segment)> = None;
+        let mut best: Option<(Real, Real, &Segment)> = None;
         for s in &self.segments {
             let (_, dist) = s.closest(x);
-            if best.is_none_or(|(b, _)| dist < b - 1e-12) {
-                best = Some((dist, s));
+            let side = s.normal.dot(&(x - s.start));
+            let better = match best {
+                None => true,
+                Some((b, b_side, _)) => dist < b - 1e-12 || (dist <= b + 1e-12 && side < b_side),
+            };
+            if better {
+                best = Some((dist, side, s));
             }
         }
-        best
+        best.map(|(d, _, s)| (d, s))
     }
 
     /// If `x` is behind the wall, put it back by mirroring it across the
     /// nearest segment and remove the velocity component into the wall.
-    /// Returns whether it had to. Mirror ghosts repel a particle from its own
+    /// Returns how far behind the wall it was [m], if it was. Mirror ghosts repel a particle from its own
     /// image only weakly once it is closer than about h/4 to the wall (the
     /// kernel gradient vanishes at zero distance), so a fast, thin front can
     /// reach the wall; this keeps such a particle in the fluid, and the
     /// solver counts how often it happens.
-    pub fn push_back(&self, x: &mut Vec2, v: &mut Vec2) -> bool {
-        let Some((_, s)) = self.nearest_segment(*x) else {
-            return false;
-        };
-        let side = s.normal.dot(&(*x - s.start));
-        if side >= 0.0 {
-            return false;
+    pub fn push_back(&self, x: &mut Vec2, v: &mut Vec2) -> Option<Real> {
+        let mut first_depth = None;
+        // At a concave corner one mirror can leave the point behind the
+        // other face; a second (at most a third) mirror puts it in front.
+        for _ in 0..3 {
+            let (_, s) = self.nearest_segment(*x)?;
+            let side = s.normal.dot(&(*x - s.start));
+            if side >= 0.0 {
+                break;
+            }
+            first_depth.get_or_insert(-side);
+            *x -= 2.0 * side * s.normal;
+            let vn = v.dot(&s.normal);
+            if vn < 0.0 {
+                *v -= vn * s.normal;
+            }
         }
-        *x -= 2.0 * side * s.normal;
-        let vn = v.dot(&s.normal);
-        if vn < 0.0 {
-            *v -= vn * s.normal;
-        }
-        true
+        first_depth
     }
 
     fn nearest(&self, x: Vec2) -> Nearest {
@@ -296,6 +308,32 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// A particle that a step carried just behind both faces of the step's
+    /// foot (a concave corner) is put back in front of both.
+    #[test]
+    fn push_back_clears_both_faces_of_a_concave_corner() {
+        let walls = step(0.04);
+        for start in [
+            Vec2::new(0.99999, -0.00001),
+            Vec2::new(0.9999, -0.00002),
+            Vec2::new(1.0, -1e-7),
+        ] {
+            let (mut x, mut v) = (start, Vec2::new(-0.3, -0.2));
+            assert!(
+                walls.signed_distance(x).unwrap() < 0.0,
+                "{start:?} not seen behind the wall"
+            );
+            assert!(walls.push_back(&mut x, &mut v).is_some(), "{start:?}");
+            assert!(walls.signed_distance(x).unwrap() >= 0.0, "{start:?} -> {x:?}");
+            assert!(x.x >= 1.0 && x.y >= 0.0, "{start:?} -> {x:?}");
+            assert!(v.y >= 0.0, "velocity into the bed left: {v:?}");
+        }
+        // Behind the upper bed next to the convex edge.
+        let (mut x, mut v) = (Vec2::new(0.9999, 0.03999), Vec2::new(0.0, -1.0));
+        assert!(walls.push_back(&mut x, &mut v).is_some());
+        assert!(walls.signed_distance(x).unwrap() >= 0.0 && v.y == 0.0);
     }
 
     #[test]

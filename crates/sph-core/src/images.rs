@@ -156,6 +156,21 @@ impl ImageSet {
     }
 }
 
+impl ImageSet {
+    /// Copy the turbulence fields (nu_T, k, epsilon) from the sources into
+    /// the image slots; only scenes with a turbulence model call it.
+    pub fn update_turbulence(&self, particles: &mut Particles) {
+        let n_real = particles.n_real;
+        for field in [&mut particles.nu_t, &mut particles.k, &mut particles.eps] {
+            let (real, image) = field.split_at_mut(n_real);
+            image
+                .par_iter_mut()
+                .zip(self.sources.par_iter())
+                .for_each(|(x, &s)| *x = real[s as usize]);
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -27,7 +27,31 @@ pub fn laminar_viscous_acceleration(
     eta_sq: Real,
     vel_ij: Vec2,
 ) -> Vec2 {
-    let coeff = mass_j * nu * (rho_i + rho_j) / (rho_i * rho_j) * f * r_sq / (r_sq + eta_sq);
+    eddy_viscous_acceleration(mass_j, nu, nu, rho_i, rho_j, r_sq, f, eta_sq, vel_ij)
+}
+
+/// Viscous acceleration with a viscosity that varies from particle to
+/// particle (laminar plus eddy, nu = nu_L + nu_T) [m^2/s]: the Morris form
+/// m_j (mu_i + mu_j)/(rho_i rho_j) (r_ij . gradW_ij)/(r_ij^2 + 0.01 h^2) v_ij
+/// with mu = rho nu. It is the SPH divergence of the turbulent stress
+/// T = 2 mu_T S of paper Eq. 1 for a divergence-free velocity field,
+/// symmetric in i and j (momentum is conserved), and it reads a wall ghost
+/// through its source's eddy viscosity and its no-slip velocity alone, with
+/// no need to reflect a stress tensor.
+#[inline]
+#[allow(clippy::too_many_arguments)]
+pub fn eddy_viscous_acceleration(
+    mass_j: Real,
+    nu_i: Real,
+    nu_j: Real,
+    rho_i: Real,
+    rho_j: Real,
+    r_sq: Real,
+    f: Real,
+    eta_sq: Real,
+    vel_ij: Vec2,
+) -> Vec2 {
+    let coeff = mass_j * (rho_i * nu_i + rho_j * nu_j) / (rho_i * rho_j) * f * r_sq / (r_sq + eta_sq);
     coeff * vel_ij
 }
 

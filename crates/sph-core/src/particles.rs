@@ -21,7 +21,21 @@ pub struct ParticleInit {
     pub mass: Real,
 }
 
-/// Structure-of-arrays particle state. Every Vec has length `len()`.
+/// What drives a real particle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[repr(u8)]
+pub enum Kind {
+    /// Ordinary fluid, moved by the integrator.
+    #[default]
+    Fluid,
+    /// In the inflow layer: velocity and head prescribed.
+    Inflow,
+    /// In the outflow buffer: velocity and head frozen.
+    Outflow,
+}
+
+/// Structure-of-arrays particle state. Every Vec has length `len()`,
+/// except `kind`, which covers the real particles only.
 #[derive(Debug, Clone, Default)]
 pub struct Particles {
     /// Position [m].
@@ -39,6 +53,14 @@ pub struct Particles {
     pub mass: Vec<Real>,
     /// Stable identifier of a real particle; an image carries its source's id.
     pub id: Vec<u32>,
+    /// Eddy viscosity nu_T [m^2/s] (zero without a turbulence model).
+    pub nu_t: Vec<Real>,
+    /// Turbulent kinetic energy k [m^2/s^2] (k-epsilon only, else zero).
+    pub k: Vec<Real>,
+    /// Dissipation rate epsilon [m^2/s^3] (k-epsilon only, else zero).
+    pub eps: Vec<Real>,
+    /// Role of each real particle (length `n_real`).
+    pub kind: Vec<Kind>,
     /// Number of real particles (the leading block).
     pub n_real: usize,
 }
@@ -61,7 +83,16 @@ impl Particles {
 
     /// Append a real particle; only valid while there are no images.
     pub fn push_real(&mut self, init: ParticleInit, id: u32, p: Real) {
+        self.push_real_kind(init, id, p, Kind::Fluid);
+    }
+
+    /// Append a real particle of a given kind; only valid while there are no images.
+    pub fn push_real_kind(&mut self, init: ParticleInit, id: u32, p: Real, kind: Kind) {
         debug_assert_eq!(self.n_real, self.len(), "images must be dropped first");
+        self.nu_t.push(0.0);
+        self.k.push(0.0);
+        self.eps.push(0.0);
+        self.kind.push(kind);
         self.pos.push(init.pos);
         self.vel.push(init.vel);
         self.vel_visc.push(init.vel);
@@ -82,6 +113,40 @@ impl Particles {
         self.p.truncate(n);
         self.mass.truncate(n);
         self.id.truncate(n);
+        self.nu_t.truncate(n);
+        self.k.truncate(n);
+        self.eps.truncate(n);
+    }
+
+    /// Keep only the real particles for which `keep` is true (images must
+    /// be dropped first). Returns how many were removed.
+    pub fn retain_real(&mut self, keep: impl Fn(&Particles, usize) -> bool) -> usize {
+        debug_assert_eq!(self.n_real, self.len(), "images must be dropped first");
+        let mut w = 0;
+        for r in 0..self.n_real {
+            if !keep(self, r) {
+                continue;
+            }
+            if w != r {
+                self.pos[w] = self.pos[r];
+                self.vel[w] = self.vel[r];
+                self.vel_visc[w] = self.vel_visc[r];
+                self.rho[w] = self.rho[r];
+                self.p[w] = self.p[r];
+                self.mass[w] = self.mass[r];
+                self.id[w] = self.id[r];
+                self.nu_t[w] = self.nu_t[r];
+                self.k[w] = self.k[r];
+                self.eps[w] = self.eps[r];
+                self.kind[w] = self.kind[r];
+            }
+            w += 1;
+        }
+        let removed = self.n_real - w;
+        self.n_real = w;
+        self.truncate_images();
+        self.kind.truncate(w);
+        removed
     }
 
     /// Grow the arrays by `count` image slots (values filled later).
@@ -94,6 +159,9 @@ impl Particles {
         self.p.resize(n, 0.0);
         self.mass.resize(n, 0.0);
         self.id.resize(n, u32::MAX);
+        self.nu_t.resize(n, 0.0);
+        self.k.resize(n, 0.0);
+        self.eps.resize(n, 0.0);
     }
 
     /// Reorder the real particles by `order` (new index k takes old index
@@ -106,6 +174,10 @@ impl Particles {
         permute(&mut self.p, order, &mut scratch.real);
         permute(&mut self.mass, order, &mut scratch.real);
         permute(&mut self.id, order, &mut scratch.index);
+        permute(&mut self.nu_t, order, &mut scratch.real);
+        permute(&mut self.k, order, &mut scratch.real);
+        permute(&mut self.eps, order, &mut scratch.real);
+        permute(&mut self.kind, order, &mut scratch.kind);
     }
 }
 
@@ -118,6 +190,8 @@ pub struct PermuteScratch {
     pub real: Vec<Real>,
     /// Scratch for index fields.
     pub index: Vec<u32>,
+    /// Scratch for particle kinds.
+    pub kind: Vec<Kind>,
 }
 
 /// Apply `order` to the first `order.len()` entries of `data`.

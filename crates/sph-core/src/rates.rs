@@ -10,7 +10,9 @@ use rayon::prelude::*;
 use crate::continuity::density_rate;
 use crate::kernel::WendlandC2;
 use crate::math::{Mat2, Real, Vec2};
-use crate::momentum::{artificial_viscous_acceleration, laminar_viscous_acceleration, pressure_acceleration};
+use crate::momentum::{
+    artificial_viscous_acceleration, eddy_viscous_acceleration, laminar_viscous_acceleration, pressure_acceleration,
+};
 use crate::neighbours::NeighbourList;
 use crate::xsph::ShepardSum;
 
@@ -28,6 +30,8 @@ pub struct PassInput<'a> {
     pub p: &'a [Real],
     /// Masses [kg/m].
     pub mass: &'a [Real],
+    /// Eddy viscosities nu_T [m^2/s] (read only by scenes with turbulence).
+    pub nu_t: &'a [Real],
     /// Neighbour lists of the real particles.
     pub nl: &'a NeighbourList,
     /// Kernel.
@@ -41,8 +45,10 @@ pub struct PassInput<'a> {
 pub struct RateTerms {
     /// Body force [m/s^2].
     pub gravity: Vec2,
-    /// Laminar kinematic viscosity [m^2/s] (0: term off).
+    /// Laminar kinematic viscosity [m^2/s] (0 and no eddy viscosity: term off).
     pub viscosity: Real,
+    /// Add the per-particle eddy viscosity nu_T to the laminar one.
+    pub eddy_viscosity: bool,
     /// alpha c0 h of the artificial viscosity [m^2/s] (0: term off).
     pub alpha_c0_h: Real,
     /// Use L_i gradW in the continuity equation.
@@ -79,21 +85,39 @@ impl RateMaxima {
     }
 }
 
+/// Viscous term off.
+const NO_VISCOSITY: u8 = 0;
+/// Constant laminar viscosity.
+const LAMINAR: u8 = 1;
+/// Laminar plus per-particle eddy viscosity.
+const EDDY: u8 = 2;
+
 /// Run the pass for every real particle.
 pub fn compute_rates(input: &PassInput, terms: &RateTerms, out: PassOutput) -> RateMaxima {
-    match (terms.viscosity > 0.0, terms.alpha_c0_h > 0.0, terms.renormalise) {
-        (false, false, false) => run::<false, false, false>(input, terms, out),
-        (false, false, true) => run::<false, false, true>(input, terms, out),
-        (false, true, false) => run::<false, true, false>(input, terms, out),
-        (false, true, true) => run::<false, true, true>(input, terms, out),
-        (true, false, false) => run::<true, false, false>(input, terms, out),
-        (true, false, true) => run::<true, false, true>(input, terms, out),
-        (true, true, false) => run::<true, true, false>(input, terms, out),
-        (true, true, true) => run::<true, true, true>(input, terms, out),
+    let visc = if terms.eddy_viscosity {
+        EDDY
+    } else if terms.viscosity > 0.0 {
+        LAMINAR
+    } else {
+        NO_VISCOSITY
+    };
+    macro_rules! dispatch {
+        ($($v:ident),*) => {
+            match (visc, terms.alpha_c0_h > 0.0, terms.renormalise) {
+                $(
+                    ($v, false, false) => run::<$v, false, false>(input, terms, out),
+                    ($v, false, true) => run::<$v, false, true>(input, terms, out),
+                    ($v, true, false) => run::<$v, true, false>(input, terms, out),
+                    ($v, true, true) => run::<$v, true, true>(input, terms, out),
+                )*
+                _ => unreachable!("viscosity mode {visc}"),
+            }
+        };
     }
+    dispatch!(NO_VISCOSITY, LAMINAR, EDDY)
 }
 
-fn run<const VISC: bool, const AV: bool, const RENORM: bool>(
+fn run<const VISC: u8, const AV: bool, const RENORM: bool>(
     input: &PassInput,
     terms: &RateTerms,
     out: PassOutput,
@@ -113,6 +137,11 @@ fn run<const VISC: bool, const AV: bool, const RENORM: bool>(
             let rho_i = input.rho[i];
             let pr_i = input.p[i] / (rho_i * rho_i);
             let li = if RENORM { input.correction[i] } else { Mat2::identity() };
+            let nu_i = if VISC == EDDY {
+                terms.viscosity + input.nu_t[i]
+            } else {
+                terms.viscosity
+            };
             let mut acc = terms.gravity;
             let mut drho = 0.0;
             let mut shepard = ShepardSum::with_self(input.mass[i] / rho_i, w0, vi);
@@ -130,9 +159,13 @@ fn run<const VISC: bool, const AV: bool, const RENORM: bool>(
                 let vj = input.vel[j];
                 let vij = vi - vj;
                 acc += pressure_acceleration(mj, pr_i, input.p[j] / (rho_j * rho_j), grad);
-                if VISC {
+                if VISC == LAMINAR {
                     let vij_visc = vi - input.vel_visc[j];
                     acc += laminar_viscous_acceleration(mj, terms.viscosity, rho_i, rho_j, r_sq, f, eta_sq, vij_visc);
+                } else if VISC == EDDY {
+                    let vij_visc = vi - input.vel_visc[j];
+                    let nu_j = terms.viscosity + input.nu_t[j];
+                    acc += eddy_viscous_acceleration(mj, nu_i, nu_j, rho_i, rho_j, r_sq, f, eta_sq, vij_visc);
                 }
                 if AV {
                     acc += artificial_viscous_acceleration(

@@ -5,11 +5,14 @@
 use crate::eos::LinearEos;
 use crate::error::SphError;
 use crate::ghost_walls::Wall;
+use crate::inflow::Inflow;
 use crate::math::{Real, Vec2};
+use crate::outflow::Outflow;
 use crate::particles::ParticleInit;
 use crate::periodic::Periodic;
 use crate::pressure_smoothing::PressureSmoothing;
 use crate::timestep::TimeStepControl;
+use crate::turbulence::Turbulence;
 
 /// A complete description of one simulation.
 #[derive(Debug, Clone)]
@@ -38,6 +41,14 @@ pub struct Scene {
     pub walls: Vec<Wall>,
     /// Periodic directions.
     pub periodic: Periodic,
+    /// Inflow layer (None: closed upstream end). Initial particles upstream
+    /// of its section start as layer particles.
+    pub inflow: Option<Inflow>,
+    /// Outflow buffer (None: closed downstream end). Initial particles
+    /// downstream of its section start in the buffer.
+    pub outflow: Option<Outflow>,
+    /// Turbulence closure (None: laminar viscosity only).
+    pub turbulence: Option<Turbulence>,
     /// Domain box [m]: a particle outside it is a blow-up.
     pub bounds: (Vec2, Vec2),
     /// Largest accepted |rho/rho0 - 1| before the run is stopped.
@@ -65,6 +76,9 @@ impl Scene {
             time_step: TimeStepControl::default(),
             walls: Vec::new(),
             periodic: Periodic::default(),
+            inflow: None,
+            outflow: None,
+            turbulence: None,
             bounds: (Vec2::new(-1e3, -1e3), Vec2::new(1e3, 1e3)),
             density_band: 0.3,
             skin: 0.1,
@@ -104,6 +118,27 @@ impl Scene {
                         hi - lo
                     ));
                 }
+            }
+        }
+        if let Some(f) = &self.inflow {
+            if !(f.depth > 0.0 && f.velocity > 0.0) {
+                return bad(format!(
+                    "inflow depth {} and velocity {} must be positive",
+                    f.depth, f.velocity
+                ));
+            }
+        }
+        if let Some(f) = &self.outflow {
+            if !(f.depth > 0.0 && f.velocity > 0.0 && f.width >= 2.0 * self.h - 1e-12) {
+                return bad(format!(
+                    "outflow depth {}, velocity {} must be positive and width {} at least 2h",
+                    f.depth, f.velocity, f.width
+                ));
+            }
+        }
+        if let (Some(i), Some(o)) = (&self.inflow, &self.outflow) {
+            if o.section_x <= i.section_x + 4.0 * self.h {
+                return bad("the outflow section must lie more than two supports downstream of the inflow".into());
             }
         }
         for w in &self.walls {

@@ -9,25 +9,37 @@
 //! 4. corrector: v^{n+1} = v^n + dt a*, rho^{n+1} = rho^n + dt Drho*,
 //!    x^{n+1} = x^n + dt [phi <v>* + (1 - phi) (v^n + v^{n+1})/2]
 //!    (paper Eq. 2 with the mid-step velocity, which keeps second order);
-//! 5. pressure smoothing, if the scene has it.
+//! 5. open boundaries: buffer particles keep their prescribed velocity and
+//!    pressure at each stage, and change role at the sections;
+//! 6. pressure smoothing, if the scene has it.
 //!
 //! Pressure follows density through the equation of state at every stage.
+//! With k-epsilon, k and eps advance with the same two stages (implicit
+//! sinks, see [`crate::k_epsilon`]).
 
 use rayon::prelude::*;
 
+use crate::buffers::OpenBoundaries;
 use crate::error::SphError;
 use crate::ghost_walls::{identity_map, GhostWalls};
 use crate::images::ImageSet;
+use crate::k_epsilon::{k_epsilon_rates, KEpsInput, KEpsRates};
 use crate::kernel::WendlandC2;
 use crate::math::{Mat2, Real, Vec2};
 use crate::neighbours::{CellGrid, NeighbourList};
-use crate::particles::{Particles, PermuteScratch};
+use crate::particles::{Kind, Particles, PermuteScratch};
 use crate::pressure_smoothing::{blend, smoothed_pressure};
 use crate::rates::{compute_rates, PassInput, PassOutput, RateMaxima, RateTerms};
 use crate::renormalise::correction_matrices;
 use crate::scene::Scene;
+use crate::turbulence::Turbulence;
+use crate::velocity_gradient::{velocity_gradients, GradientInput, VelocityGradient};
 use crate::vorticity::vorticity;
 use crate::xsph::transport_velocity;
+
+/// Depth behind a wall, in particle spacings, below which a put-back
+/// particle counts as a wall contact rather than a wall crossing.
+pub const GRAZING_DEPTH: Real = 0.01;
 
 /// Running statistics of the time step.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -43,6 +55,14 @@ pub struct StepStats {
     /// Times a particle reached a wall and was put back (see
     /// [`GhostWalls::push_back`]); zero in a healthy run.
     pub wall_pushes: u64,
+    /// Times a particle was found on a wall, behind it by less than
+    /// [`GRAZING_DEPTH`] spacings, and put back: a particle sliding along
+    /// the wall, where its mirror image no longer repels it.
+    pub wall_contacts: u64,
+    /// Particles created by the inflow layer.
+    pub created: u64,
+    /// Particles removed by the outflow buffer.
+    pub removed: u64,
 }
 
 /// A running simulation.
@@ -69,6 +89,13 @@ pub struct Simulation {
     smoothed_vel: Vec<Vec2>,
     correction: Vec<Mat2>,
     scratch: Vec<Real>,
+    open: OpenBoundaries,
+    gradients: Vec<VelocityGradient>,
+    strain_sq: Vec<Real>,
+    keps_rates: Vec<KEpsRates>,
+    k0: Vec<Real>,
+    eps0: Vec<Real>,
+    nu_t_max: Real,
     maxima: RateMaxima,
     time: Real,
     stats: StepStats,
@@ -84,12 +111,25 @@ impl Simulation {
         let terms = RateTerms {
             gravity: scene.gravity,
             viscosity: scene.viscosity,
+            eddy_viscosity: scene.turbulence.is_some(),
             alpha_c0_h: scene.artificial_viscosity * scene.eos.c0 * scene.h,
             renormalise: scene.renormalise,
         };
         let mut particles = Particles::default();
         for (k, init) in scene.particles.iter().enumerate() {
             particles.push_real(*init, k as u32, scene.eos.pressure(init.rho));
+        }
+        let mut open = OpenBoundaries::new(
+            scene.inflow,
+            scene.outflow,
+            &mut particles,
+            scene.particles.len(),
+            scene.spacing,
+        );
+        if let Some(Turbulence::KEpsilon { k_in, eps_in, .. }) = scene.turbulence {
+            particles.k.fill(k_in);
+            particles.eps.fill(eps_in);
+            open.inflow_turbulence = (k_in, eps_in);
         }
         let list_radius = kernel.support() * (1.0 + scene.skin);
         let mut sim = Self {
@@ -113,6 +153,13 @@ impl Simulation {
             smoothed_vel: Vec::new(),
             correction: Vec::new(),
             scratch: Vec::new(),
+            open,
+            gradients: Vec::new(),
+            strain_sq: Vec::new(),
+            keps_rates: Vec::new(),
+            k0: Vec::new(),
+            eps0: Vec::new(),
+            nu_t_max: 0.0,
             maxima: RateMaxima::default(),
             time: 0.0,
             stats: StepStats {
@@ -121,6 +168,9 @@ impl Simulation {
                 dt_max: 0.0,
                 rebuilds: 0,
                 wall_pushes: 0,
+                wall_contacts: 0,
+                created: 0,
+                removed: 0,
             },
             scene,
         };
@@ -141,7 +191,11 @@ impl Simulation {
 
     /// Step statistics.
     pub fn stats(&self) -> StepStats {
-        self.stats
+        StepStats {
+            created: self.open.created,
+            removed: self.open.removed,
+            ..self.stats
+        }
     }
 
     /// The particle arrays; only `0..n_real` are fluid.
@@ -149,9 +203,22 @@ impl Simulation {
         &self.particles
     }
 
-    /// Number of fluid particles.
+    /// Number of fluid particles (buffer particles excluded).
     pub fn n_fluid(&self) -> usize {
+        if self.open.is_empty() {
+            return self.particles.n_real;
+        }
+        self.particles.kind.iter().filter(|&&k| k == Kind::Fluid).count()
+    }
+
+    /// Number of real particles: fluid and buffer.
+    pub fn n_real(&self) -> usize {
         self.particles.n_real
+    }
+
+    /// Largest eddy viscosity at the last rate evaluation [m^2/s].
+    pub fn max_eddy_viscosity(&self) -> Real {
+        self.nu_t_max
     }
 
     /// Number of image particles (ghosts, periodic copies) of this epoch.
@@ -174,7 +241,7 @@ impl Simulation {
         self.scene.time_step.stable_dt(
             self.scene.h,
             self.scene.eos.c0,
-            self.scene.viscosity,
+            self.scene.viscosity + self.nu_t_max,
             self.maxima.speed,
             self.maxima.acc,
         )
@@ -222,6 +289,13 @@ impl Simulation {
         self.vel0.extend_from_slice(&self.particles.vel[..n]);
         self.rho0.clear();
         self.rho0.extend_from_slice(&self.particles.rho[..n]);
+        let keps = self.scene.turbulence.filter(|t| t.has_k_epsilon()).is_some();
+        if keps {
+            self.k0.clear();
+            self.k0.extend_from_slice(&self.particles.k[..n]);
+            self.eps0.clear();
+            self.eps0.extend_from_slice(&self.particles.eps[..n]);
+        }
 
         // Predictor with the rates at t^n (already computed).
         let half = 0.5 * dt;
@@ -239,6 +313,11 @@ impl Simulation {
                     *r = self.rho0[i] + half * self.drho[i];
                     *pp = eos.pressure(*r);
                 });
+        }
+        self.advance_turbulence(half);
+        if !self.open.is_empty() {
+            self.open
+                .prescribe(&mut self.particles, &self.pos0, half, &eos, self.scene.gravity);
         }
         self.images.update(&mut self.particles, &eos, self.scene.gravity);
         self.rates()?;
@@ -264,6 +343,12 @@ impl Simulation {
                 .reduce(|| 0.0, Real::max)
         };
         self.moved_since_rebuild += moved;
+        self.advance_turbulence(dt);
+        if !self.open.is_empty() {
+            let g = self.scene.gravity;
+            self.open.prescribe(&mut self.particles, &self.pos0, dt, &eos, g);
+            self.open.end_of_step(&mut self.particles, dt, &eos, g);
+        }
         self.keep_off_walls();
         self.images.update(&mut self.particles, &eos, self.scene.gravity);
 
@@ -278,20 +363,42 @@ impl Simulation {
             }
         }
         // A new neighbour epoch once some particle may have used half the skin.
-        if self.moved_since_rebuild > 0.5 * (self.list_radius - self.kernel.support()) {
+        if self.moved_since_rebuild > 0.5 * (self.list_radius - self.kernel.support())
+            || self.open.column_due(self.scene.spacing, self.scene.h)
+        {
             self.rebuild()?;
         }
         // Rates at t^{n+1}: the next predictor's, and the next time step's maxima.
         self.rates()
     }
 
-    /// Put back any particle near a wall that a step carried behind it.
+    /// Advance k and eps of the fluid particles by `dt` from the start of
+    /// the step with the latest rates (buffer particles keep theirs).
+    fn advance_turbulence(&mut self, dt: Real) {
+        let Some(Turbulence::KEpsilon { model, .. }) = self.scene.turbulence else {
+            return;
+        };
+        let p = &mut self.particles;
+        for i in 0..p.n_real {
+            if p.kind[i] != Kind::Fluid {
+                continue;
+            }
+            (p.k[i], p.eps[i]) = model.advance(self.k0[i], self.eps0[i], &self.keps_rates[i], dt);
+        }
+    }
+
+    /// Put back any particle near a wall that a step carried behind it;
+    /// count crossings and grazing contacts apart.
     fn keep_off_walls(&mut self) {
         let p = &mut self.particles;
         for &i in &self.near_wall {
             let i = i as usize;
-            if self.walls.push_back(&mut p.pos[i], &mut p.vel[i]) {
-                self.stats.wall_pushes += 1;
+            if let Some(depth) = self.walls.push_back(&mut p.pos[i], &mut p.vel[i]) {
+                if depth > GRAZING_DEPTH * self.scene.spacing {
+                    self.stats.wall_pushes += 1;
+                } else {
+                    self.stats.wall_contacts += 1;
+                }
             }
         }
     }
@@ -318,6 +425,9 @@ impl Simulation {
         for (r, &pp) in p.rho[..n].iter_mut().zip(&self.scratch) {
             *r = eos.density(pp);
         }
+        if !self.open.is_empty() {
+            self.open.restore_pressure(p, &eos, self.scene.gravity);
+        }
         self.images.update(&mut self.particles, &eos, self.scene.gravity);
     }
 
@@ -332,6 +442,10 @@ impl Simulation {
             self.correction.resize(n, Mat2::identity());
             correction_matrices(&p.pos, &p.rho, &p.mass, &self.nl, &self.kernel, &mut self.correction);
         }
+        if self.scene.turbulence.is_some() {
+            self.eddy_viscosity();
+        }
+        let p = &self.particles;
         let input = PassInput {
             pos: &p.pos,
             vel: &p.vel,
@@ -339,6 +453,7 @@ impl Simulation {
             rho: &p.rho,
             p: &p.p,
             mass: &p.mass,
+            nu_t: &p.nu_t,
             nl: &self.nl,
             kernel: &self.kernel,
             correction: &self.correction,
@@ -356,6 +471,69 @@ impl Simulation {
             return Err(self.first_non_finite());
         }
         Ok(())
+    }
+
+    /// nu_T of every real particle (and its images) from the scene's
+    /// turbulence model; with k-epsilon also the k and eps rates.
+    fn eddy_viscosity(&mut self) {
+        let n = self.particles.n_real;
+        self.gradients.resize(n, VelocityGradient::default());
+        let p = &self.particles;
+        let correction: &[Mat2] = if self.scene.renormalise { &self.correction } else { &[] };
+        velocity_gradients(
+            &GradientInput {
+                pos: &p.pos,
+                vel_visc: &p.vel_visc,
+                rho: &p.rho,
+                mass: &p.mass,
+                nl: &self.nl,
+                kernel: &self.kernel,
+                correction,
+            },
+            &mut self.gradients,
+        );
+        let h = self.scene.h;
+        let turbulence = self.scene.turbulence.expect("called with a turbulence model");
+        let p = &mut self.particles;
+        let mut nu_max: Real = 0.0;
+        match turbulence {
+            Turbulence::MixingLength(ml) => {
+                for i in 0..n {
+                    let wall = self.walls.signed_distance(p.pos[i]).map_or(Real::INFINITY, Real::abs);
+                    let g = &self.gradients[i];
+                    p.nu_t[i] = ml.eddy_viscosity(wall, h * g.unity_gradient, g.strain_magnitude());
+                    nu_max = nu_max.max(p.nu_t[i]);
+                }
+                self.images.update_turbulence(p);
+            }
+            Turbulence::KEpsilon { model, .. } => {
+                self.strain_sq.resize(n, 0.0);
+                for i in 0..n {
+                    p.nu_t[i] = model.eddy_viscosity(p.k[i], p.eps[i]);
+                    self.strain_sq[i] = self.gradients[i].strain_magnitude().powi(2);
+                    nu_max = nu_max.max(p.nu_t[i]);
+                }
+                self.images.update_turbulence(p);
+                self.keps_rates.resize(n, KEpsRates::default());
+                let p = &self.particles;
+                k_epsilon_rates(
+                    &model,
+                    &KEpsInput {
+                        pos: &p.pos,
+                        rho: &p.rho,
+                        mass: &p.mass,
+                        nu_t: &p.nu_t,
+                        k: &p.k,
+                        eps: &p.eps,
+                        strain_sq: &self.strain_sq,
+                        nl: &self.nl,
+                        kernel: &self.kernel,
+                    },
+                    &mut self.keps_rates,
+                );
+            }
+        }
+        self.nu_t_max = nu_max;
     }
 
     fn first_non_finite(&self) -> SphError {
@@ -400,6 +578,10 @@ impl Simulation {
         self.moved_since_rebuild = 0.0;
         self.particles.truncate_images();
         self.images.clear();
+        if !self.open.is_empty() {
+            let (dx, h, eos, g) = (self.scene.spacing, self.scene.h, self.scene.eos, self.scene.gravity);
+            self.open.exchange(&mut self.particles, dx, h, &eos, g);
+        }
         let n = self.particles.n_real;
         if !self.scene.periodic.is_empty() {
             for x in &mut self.particles.pos[..n] {
@@ -444,10 +626,11 @@ impl Simulation {
         if !self.walls.is_empty() {
             let id = identity_map();
             for i in 0..n {
-                let before = self.images.len();
-                self.walls
-                    .add_ghosts(i as u32, &id, self.particles.pos[i], radius, &mut self.images);
-                if self.images.len() > before {
+                let x = self.particles.pos[i];
+                self.walls.add_ghosts(i as u32, &id, x, radius, &mut self.images);
+                // Every particle within reach of a wall is watched, also one
+                // near a convex edge whose mirror images all fell to the other face.
+                if self.walls.signed_distance(x).is_some_and(|d| d < radius) {
                     self.near_wall.push(i as u32);
                 }
             }

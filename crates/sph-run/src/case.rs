@@ -74,6 +74,9 @@ pub struct Case {
     pub numerics: NumericsSection,
     /// The geometry and initial state.
     pub scene: SceneSection,
+    /// Turbulence closure (absent: laminar viscosity only).
+    #[serde(default)]
+    pub turbulence: TurbulenceSection,
     /// Resolutions and metric for `make validate`.
     #[serde(default)]
     pub validation: Option<ValidationSection>,
@@ -191,6 +194,53 @@ impl Default for SmoothingSection {
     }
 }
 
+/// `[turbulence]`.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct TurbulenceSection {
+    /// `none`, `mixing_length` or `k_epsilon`.
+    pub model: TurbulenceModel,
+    /// c_mu [-].
+    pub c_mu: f64,
+    /// von Karman constant [-] (mixing length).
+    pub kappa: f64,
+    /// Mixing-length cut-off l_max [m]; absent: half the tailwater depth
+    /// (channel) or half the scene's reference length.
+    pub l_max: Option<f64>,
+    /// Free-surface damping threshold gamma_0 [-] (mixing length).
+    pub surface_threshold: f64,
+    /// Turbulence intensity of the inflow [-] (k-epsilon).
+    pub intensity: f64,
+    /// Inflow mixing length as a fraction of the inflow depth [-] (k-epsilon).
+    pub length_scale: f64,
+}
+
+impl Default for TurbulenceSection {
+    fn default() -> Self {
+        Self {
+            model: TurbulenceModel::None,
+            c_mu: 0.09,
+            kappa: 0.41,
+            l_max: None,
+            surface_threshold: 0.1,
+            intensity: 0.1,
+            length_scale: 0.5,
+        }
+    }
+}
+
+/// Which turbulence closure.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum TurbulenceModel {
+    /// Laminar viscosity only.
+    None,
+    /// Algebraic mixing length (paper Eq. 3).
+    MixingLength,
+    /// Standard k-epsilon (paper Eq. 4).
+    KEpsilon,
+}
+
 /// `[scene]`: one of the scene kinds, chosen by `kind`.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
@@ -233,6 +283,53 @@ pub enum SceneSection {
         /// Tank wall height [m].
         tank_height: f64,
     },
+    /// Open channel from an inflow layer to an outflow buffer, with an
+    /// optional abrupt drop; x = 0 is the inflow section.
+    Channel {
+        /// Length from the inflow section to the end of the outflow buffer [m].
+        length: f64,
+        /// Domain height [m] (a particle above it is a blow-up).
+        height: f64,
+        /// Position of the drop [m] (absent or with `step_height = 0`: flat bed).
+        #[serde(default)]
+        step_x: Option<f64>,
+        /// Drop height s [m] (0: flat bed).
+        #[serde(default)]
+        step_height: f64,
+        /// Inflow depth y1 [m].
+        inflow_depth: f64,
+        /// Inflow velocity V1 [m/s].
+        inflow_velocity: f64,
+        /// Tailwater depth yt [m].
+        tailwater_depth: f64,
+        /// Tailwater velocity Vt [m/s]; absent: V1 y1 / yt (mass balance).
+        #[serde(default)]
+        tailwater_velocity: Option<f64>,
+        /// Where the initial supercritical layer meets the initial tailwater [m];
+        /// absent: at the drop (or mid-channel on a flat bed).
+        #[serde(default)]
+        initial_jump_x: Option<f64>,
+        /// Bed condition (`no_slip` or `free_slip`).
+        #[serde(default = "default_bed")]
+        bed: BedCondition,
+        /// Start with only the inflow layer: the stream runs into a dry channel.
+        #[serde(default)]
+        initially_dry: bool,
+    },
+}
+
+fn default_bed() -> BedCondition {
+    BedCondition::NoSlip
+}
+
+/// Velocity condition at the bed.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum BedCondition {
+    /// Zero velocity at the bed.
+    NoSlip,
+    /// Zero normal velocity only.
+    FreeSlip,
 }
 
 impl SceneSection {
@@ -243,6 +340,7 @@ impl SceneSection {
             SceneSection::Poiseuille { .. } => "poiseuille",
             SceneSection::TaylorGreen { .. } => "taylor_green",
             SceneSection::DamBreak { .. } => "dam_break",
+            SceneSection::Channel { .. } => "channel",
         }
     }
 }
@@ -384,6 +482,7 @@ fn check_case(case: &Case, file: &str) -> Result<(), CaseError> {
         }
     };
     match &case.scene {
+        SceneSection::Channel { .. } => {}
         SceneSection::Tank { width, depth, height } => {
             need("scene.width", *width, 4.0)?;
             need("scene.depth", *depth, 3.0)?;
@@ -425,6 +524,91 @@ fn check_case(case: &Case, file: &str) -> Result<(), CaseError> {
             }
             if tank_height < column_height {
                 return invalid("scene.tank_height", *tank_height, "lower than the water column");
+            }
+        }
+    }
+    if let SceneSection::Channel {
+        length,
+        height,
+        step_x,
+        step_height,
+        inflow_depth,
+        inflow_velocity,
+        tailwater_depth,
+        tailwater_velocity,
+        initial_jump_x,
+        ..
+    } = &case.scene
+    {
+        let h = case.particles.h_over_spacing * dx;
+        need("scene.length", *length, 20.0)?;
+        need("scene.inflow_depth", *inflow_depth, 2.0)?;
+        need("scene.tailwater_depth", *tailwater_depth, 2.0)?;
+        if !is_positive(*inflow_velocity) {
+            return invalid("scene.inflow_velocity", *inflow_velocity, "must be positive");
+        }
+        if let Some(vt) = tailwater_velocity {
+            if !is_positive(*vt) {
+                return invalid("scene.tailwater_velocity", *vt, "must be positive");
+            }
+        }
+        if !(*step_height >= 0.0 && step_height.is_finite()) {
+            return invalid("scene.step_height", *step_height, "must not be negative");
+        }
+        if let Some(xs) = step_x {
+            if !(*xs > 2.0 * h && *xs < length - 6.0 * h) {
+                return invalid(
+                    "scene.step_x",
+                    *xs,
+                    "the drop must lie inside the channel, clear of both buffers",
+                );
+            }
+        }
+        if *step_height > 0.0 && step_x.is_none() {
+            return invalid("scene.step_height", *step_height, "a drop needs scene.step_x");
+        }
+        if step_height + inflow_depth > *height || tailwater_depth > height {
+            return invalid("scene.height", *height, "lower than the water surface");
+        }
+        if let Some(xj) = initial_jump_x {
+            if !(*xj >= 0.0 && *xj <= *length) {
+                return invalid("scene.initial_jump_x", *xj, "outside the channel");
+            }
+        }
+        let froude = inflow_velocity / (case.fluid.gravity[1].abs() * inflow_depth).sqrt();
+        let mach = inflow_velocity.max(tailwater_velocity.unwrap_or(0.0)) / case.fluid.c0;
+        if mach > 0.1 {
+            tracing::warn!("{file}: fluid.c0 = {}: Mach number {mach:.3} above 0.1", case.fluid.c0);
+        }
+        if froude <= 1.0 {
+            return invalid(
+                "scene.inflow_velocity",
+                *inflow_velocity,
+                &format!("inflow Froude number {froude:.2} is not supercritical"),
+            );
+        }
+    }
+    let t = &case.turbulence;
+    if t.model != TurbulenceModel::None {
+        for (key, v) in [("turbulence.c_mu", t.c_mu), ("turbulence.kappa", t.kappa)] {
+            if !is_positive(v) {
+                return invalid(key, v, "must be positive");
+            }
+        }
+        if let Some(l) = t.l_max {
+            if !is_positive(l) {
+                return invalid("turbulence.l_max", l, "must be positive");
+            }
+        }
+        if !is_positive(t.surface_threshold) {
+            return invalid("turbulence.surface_threshold", t.surface_threshold, "must be positive");
+        }
+        if t.model == TurbulenceModel::KEpsilon {
+            if !(t.intensity >= 0.0 && t.intensity < 1.0) {
+                return invalid("turbulence.intensity", t.intensity, "must lie in [0, 1)");
+            }
+            if !is_positive(t.length_scale) {
+                return invalid("turbulence.length_scale", t.length_scale, "must be positive");
             }
         }
     }

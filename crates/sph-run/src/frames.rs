@@ -14,7 +14,19 @@ use parquet::arrow::ArrowWriter;
 use parquet::basic::Compression;
 use parquet::file::properties::WriterProperties;
 use parquet::format::KeyValue;
-use sph_core::Simulation;
+use sph_core::{Kind, Simulation};
+
+/// Turbulence columns, written only when the case's model has them.
+pub const TURBULENCE_COLUMNS: [(&str, &str); 3] = [("k", "m^2/s^2"), ("eps", "m^2/s^3"), ("nu_t", "m^2/s")];
+
+/// Which turbulence columns a run writes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct TurbulenceColumns {
+    /// `nu_t`.
+    pub nu_t: bool,
+    /// `k` and `eps`.
+    pub k_eps: bool,
+}
 
 /// Columns of every frames file, in order, with their units.
 pub const COLUMNS: [(&str, &str); 9] = [
@@ -37,13 +49,19 @@ pub struct FrameWriter {
     path: PathBuf,
     order: Vec<u32>,
     vort: Vec<f64>,
+    turbulence: TurbulenceColumns,
     frames: usize,
 }
 
 impl FrameWriter {
     /// Open `path` (through a temporary sibling) with key-value `metadata`.
-    pub fn create(path: &Path, metadata: Vec<(String, String)>) -> Result<Self> {
-        let fields: Vec<Field> = COLUMNS
+    pub fn create(path: &Path, metadata: Vec<(String, String)>, turbulence: TurbulenceColumns) -> Result<Self> {
+        let extra = TURBULENCE_COLUMNS.iter().filter(|(n, _)| match *n {
+            "nu_t" => turbulence.nu_t,
+            _ => turbulence.k_eps,
+        });
+        let all: Vec<(&str, &str)> = COLUMNS.iter().chain(extra).copied().collect();
+        let fields: Vec<Field> = all
             .iter()
             .map(|(name, _)| {
                 let ty = if *name == "id" {
@@ -61,7 +79,7 @@ impl FrameWriter {
         ));
         let file = File::create(&tmp).with_context(|| format!("{}: cannot create", tmp.display()))?;
         let mut kv: Vec<KeyValue> = metadata.into_iter().map(|(k, v)| KeyValue::new(k, v)).collect();
-        let units: Vec<String> = COLUMNS.iter().map(|(n, u)| format!("\"{n}\":\"{u}\"")).collect();
+        let units: Vec<String> = all.iter().map(|(n, u)| format!("\"{n}\":\"{u}\"")).collect();
         kv.push(KeyValue::new("units".to_string(), format!("{{{}}}", units.join(","))));
         let props = WriterProperties::builder()
             .set_compression(Compression::SNAPPY)
@@ -75,17 +93,19 @@ impl FrameWriter {
             path: path.to_path_buf(),
             order: Vec::new(),
             vort: Vec::new(),
+            turbulence,
             frames: 0,
         })
     }
 
-    /// Append the current state of `sim` as one frame.
+    /// Append the fluid particles of `sim` (buffer particles left out) as one frame.
     pub fn write_frame(&mut self, sim: &Simulation) -> Result<()> {
         let p = sim.particles();
-        let n = p.n_real;
         sim.vorticity(&mut self.vort);
         self.order.clear();
-        self.order.extend(0..n as u32);
+        self.order
+            .extend((0..p.n_real as u32).filter(|&i| p.kind[i as usize] == Kind::Fluid));
+        let n = self.order.len();
         self.order.sort_unstable_by_key(|&i| p.id[i as usize]);
         let t = sim.time();
         let col = |f: &dyn Fn(usize) -> f64| -> ArrayRef {
@@ -106,6 +126,14 @@ impl FrameWriter {
             col(&|i| p.rho[i]),
             col(&|i| self.vort[i]),
         ];
+        let mut columns = columns;
+        if self.turbulence.k_eps {
+            columns.push(col(&|i| p.k[i]));
+            columns.push(col(&|i| p.eps[i]));
+        }
+        if self.turbulence.nu_t {
+            columns.push(col(&|i| p.nu_t[i]));
+        }
         let batch = RecordBatch::try_new(self.schema.clone(), columns)?;
         self.writer.write(&batch)?;
         self.frames += 1;

@@ -14,6 +14,7 @@
 
 pub mod atomic;
 pub mod case;
+pub mod channel_metrics;
 pub mod frames;
 pub mod frames_reader;
 pub mod run_info;

@@ -40,6 +40,12 @@ pub struct RunInfo {
     pub rebuilds: u64,
     /// Particles put back after reaching a wall (0 in a healthy run).
     pub wall_pushes: u64,
+    /// Particles found on a wall (behind it by less than 1 % of a spacing) and put back.
+    pub wall_contacts: u64,
+    /// Particles created by the inflow layer.
+    pub created: u64,
+    /// Particles removed by the outflow buffer.
+    pub removed: u64,
     /// Frames written.
     pub frames: usize,
     /// `true`, or why the run stopped early.

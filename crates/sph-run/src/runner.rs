@@ -10,8 +10,8 @@ use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use sph_core::{Simulation, SphError};
 
-use crate::case::Case;
-use crate::frames::FrameWriter;
+use crate::case::{Case, TurbulenceModel};
+use crate::frames::{FrameWriter, TurbulenceColumns};
 use crate::run_info::RunInfo;
 use crate::scenes::build_scene;
 use crate::vtk::VtkSeries;
@@ -60,8 +60,13 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
         ("case_name".to_string(), case.name.clone()),
         ("sph_run_version".to_string(), env!("CARGO_PKG_VERSION").to_string()),
         ("git_revision".to_string(), GIT_REVISION.to_string()),
+        ("geometry".to_string(), serde_json::to_string(&geometry)?),
     ];
-    let mut frames = FrameWriter::create(&opts.out.join("frames.parquet"), metadata)?;
+    let turbulence = TurbulenceColumns {
+        nu_t: case.turbulence.model != TurbulenceModel::None,
+        k_eps: case.turbulence.model == TurbulenceModel::KEpsilon,
+    };
+    let mut frames = FrameWriter::create(&opts.out.join("frames.parquet"), metadata, turbulence)?;
     let mut vtk = if opts.vtk {
         Some(VtkSeries::new(&opts.out)?)
     } else {
@@ -127,6 +132,9 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
         dt_max: stats.dt_max,
         rebuilds: stats.rebuilds,
         wall_pushes: stats.wall_pushes,
+        wall_contacts: stats.wall_contacts,
+        created: stats.created,
+        removed: stats.removed,
         frames: n_written,
         finished: match &stop {
             None => serde_json::Value::Bool(true),

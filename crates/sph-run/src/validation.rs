@@ -57,6 +57,7 @@ pub fn score_run(case: &Case, frames: &[Frame], data_dir: &Path) -> Result<Vec<S
             reynolds,
         } => taylor_green(frames, dx, (*side / dx).round() * dx, velocity * side / reynolds),
         SceneSection::DamBreak { column_width, .. } => dam_break(frames, dx, g, *column_width, data_dir)?,
+        SceneSection::Channel { .. } => crate::channel_metrics::score_channel(case, frames)?,
     })
 }
 

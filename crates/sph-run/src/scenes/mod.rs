@@ -1,6 +1,7 @@
 //! Case -> scene: the geometry and initial state of each scene kind, and the
 //! numerical settings common to all of them.
 
+mod channel;
 mod dam_break;
 mod lattice;
 mod poiseuille;
@@ -8,9 +9,13 @@ mod tank;
 mod taylor_green;
 
 use serde::Serialize;
-use sph_core::{LinearEos, PressureSmoothing, Scene, Slip, TimeStepControl, Vec2, Wall};
+use sph_core::{
+    KEpsilon, LinearEos, MixingLength, PressureSmoothing, Scene, Slip, TimeStepControl, Turbulence, Vec2, Wall,
+};
 
-use crate::case::{Case, SceneSection};
+use crate::case::{BedCondition, Case, SceneSection, TurbulenceModel};
+
+pub use channel::{ChannelGeometry, ChannelSpec};
 
 pub use lattice::{fill_rectangle, hydrostatic_density};
 
@@ -27,6 +32,8 @@ pub struct Geometry {
     pub bounds: [[f64; 2]; 2],
     /// Initial water depth or characteristic length of the scene [m].
     pub reference_length: f64,
+    /// Channel sections, bed and flow of a channel scene.
+    pub channel: Option<ChannelGeometry>,
 }
 
 /// One wall in `run.json`.
@@ -72,6 +79,7 @@ pub fn build_scene(case: &Case) -> BuiltScene {
         strength: n.pressure_smoothing.strength,
         interval: n.pressure_smoothing.interval.max(1),
     });
+    let mut channel_geometry = None;
     let reference_length = match &case.scene {
         SceneSection::Tank { width, depth, height } => tank::build(&mut scene, *width, *depth, *height),
         SceneSection::Poiseuille { gap, length, force } => poiseuille::build(&mut scene, *gap, *length, *force),
@@ -86,8 +94,44 @@ pub fn build_scene(case: &Case) -> BuiltScene {
             tank_length,
             tank_height,
         } => dam_break::build(&mut scene, *column_width, *column_height, *tank_length, *tank_height),
+        SceneSection::Channel {
+            length,
+            height,
+            step_x,
+            step_height,
+            inflow_depth,
+            inflow_velocity,
+            tailwater_depth,
+            tailwater_velocity,
+            initial_jump_x,
+            bed,
+            initially_dry,
+        } => {
+            let step_x = step_x.filter(|_| *step_height > 0.0);
+            let spec = ChannelSpec {
+                length: *length,
+                height: *height,
+                step_x,
+                step_height: *step_height,
+                y1: *inflow_depth,
+                v1: *inflow_velocity,
+                yt: *tailwater_depth,
+                vt: tailwater_velocity.unwrap_or(inflow_velocity * inflow_depth / tailwater_depth),
+                initial_jump_x: initial_jump_x.or(step_x).unwrap_or(0.5 * length),
+                initially_dry: *initially_dry,
+                slip: match bed {
+                    BedCondition::NoSlip => Slip::NoSlip,
+                    BedCondition::FreeSlip => Slip::FreeSlip,
+                },
+            };
+            let geometry = channel::build(&mut scene, &spec);
+            channel_geometry = Some(geometry);
+            *inflow_depth
+        }
     };
-    let geometry = geometry_of(&scene, reference_length);
+    scene.turbulence = turbulence(case, &mut scene, channel_geometry.as_ref(), reference_length);
+    let mut geometry = geometry_of(&scene, reference_length);
+    geometry.channel = channel_geometry;
     BuiltScene { scene, geometry }
 }
 
@@ -111,6 +155,44 @@ fn geometry_of(scene: &Scene, reference_length: f64) -> Geometry {
             [scene.bounds.1.x, scene.bounds.1.y],
         ],
         reference_length,
+        channel: None,
+    }
+}
+
+/// The turbulence closure of the case; k-epsilon also sets the inflow k and eps.
+fn turbulence(
+    case: &Case,
+    scene: &mut Scene,
+    channel: Option<&ChannelGeometry>,
+    reference_length: f64,
+) -> Option<Turbulence> {
+    let t = &case.turbulence;
+    match t.model {
+        TurbulenceModel::None => None,
+        TurbulenceModel::MixingLength => {
+            let l_max = t
+                .l_max
+                .unwrap_or_else(|| 0.5 * channel.map_or(reference_length, |c| c.yt));
+            Some(Turbulence::MixingLength(MixingLength {
+                c_mu: t.c_mu,
+                kappa: t.kappa,
+                l_max,
+                surface_threshold: t.surface_threshold,
+            }))
+        }
+        TurbulenceModel::KEpsilon => {
+            let model = KEpsilon {
+                c_mu: t.c_mu,
+                ..KEpsilon::default()
+            };
+            let (speed, depth) = channel.map_or((1.0, reference_length), |c| (c.v1, c.y1));
+            let (k_in, eps_in) = model.stream_values(speed, t.intensity, t.length_scale * depth);
+            if let Some(inflow) = scene.inflow.as_mut() {
+                inflow.k = k_in;
+                inflow.eps = eps_in;
+            }
+            Some(Turbulence::KEpsilon { model, k_in, eps_in })
+        }
     }
 }
 

@@ -1,0 +1,168 @@
+//! Validation metrics of the open-channel rungs, from the run's frames.
+//!
+//! - Uniform supercritical channel (tailwater depth = inflow depth):
+//!   `depth x=0.5`, `depth x=1.0` (|<eta - bed> - y1| / y1),
+//!   `discharge x=0.5`, `discharge x=1.0` (|<q> - V1 y1| / (V1 y1)),
+//!   averaged over 2 s <= t <= 12 s, and `count drift`
+//!   (max |N - <N>| / <N> of the fluid particle count after 2 s).
+//! - Classical jump (tailwater above the inflow depth): `depth 1m past toe`
+//!   (|<depth> - yt| / yt, 1 m downstream of the mean toe, or 0.3 m
+//!   upstream of the outflow section if that is nearer), and `toe outside`
+//!   (fraction of frames after 2 s whose toe is closer than 0.1 m to the
+//!   inflow section, or not found before the outflow buffer).
+//!
+//! The surface of a column of width Sigma is the highest particle plus
+//! Sigma/2; the discharge through a section is sum(u V) / w over a strip
+//! of width w = 2 Sigma, with V = Sigma^2 (every particle's area at start).
+
+use anyhow::{bail, Result};
+
+use crate::case::{Case, SceneSection};
+use crate::frames_reader::Frame;
+use crate::validation::Score;
+
+const SPIN_UP: f64 = 2.0;
+const AVERAGE_END: f64 = 12.0;
+
+fn bed_at(step_x: Option<f64>, step_height: f64, x: f64) -> f64 {
+    match step_x {
+        Some(xs) if x < xs && step_height > 0.0 => step_height,
+        _ => 0.0,
+    }
+}
+
+/// Free-surface elevation [m] of the column around `x0`, if it has water.
+pub fn surface(f: &Frame, x0: f64, dx: f64) -> Option<f64> {
+    let top = (0..f.x.len())
+        .filter(|&i| (f.x[i] - x0).abs() < 0.5 * dx)
+        .map(|i| f.y[i])
+        .fold(f64::NEG_INFINITY, f64::max);
+    top.is_finite().then_some(top + 0.5 * dx)
+}
+
+/// Discharge per unit width [m^2/s] through the section at `x0`.
+pub fn discharge(f: &Frame, x0: f64, dx: f64) -> f64 {
+    let w = 2.0 * dx;
+    let flux: f64 = (0..f.x.len())
+        .filter(|&i| (f.x[i] - x0).abs() < 0.5 * w)
+        .map(|i| f.u[i] * dx * dx)
+        .sum();
+    flux / w
+}
+
+/// Jump toe [m]: the first column downstream of the inflow whose depth
+/// exceeds y1 + (yt - y1)/4.
+pub fn toe(f: &Frame, dx: f64, bed: impl Fn(f64) -> f64, y1: f64, yt: f64, x_end: f64) -> Option<f64> {
+    let threshold = y1 + 0.25 * (yt - y1);
+    let mut x = 0.5 * dx;
+    while x < x_end {
+        if let Some(s) = surface(f, x, dx) {
+            if s - bed(x) > threshold {
+                return Some(x);
+            }
+        }
+        x += dx;
+    }
+    None
+}
+
+fn mean(v: &[f64]) -> f64 {
+    v.iter().sum::<f64>() / v.len().max(1) as f64
+}
+
+/// Score a channel run.
+pub fn score_channel(case: &Case, frames: &[Frame]) -> Result<Vec<Score>> {
+    let SceneSection::Channel {
+        length,
+        step_x,
+        step_height,
+        inflow_depth: y1,
+        inflow_velocity: v1,
+        tailwater_depth: yt,
+        ..
+    } = &case.scene
+    else {
+        bail!("{}: not a channel case", case.name);
+    };
+    let (y1, v1, yt) = (*y1, *v1, *yt);
+    let dx = case.particles.spacing;
+    let x_outflow = length - 2.0 * case.particles.h_over_spacing * dx;
+    let bed = |x: f64| bed_at(*step_x, *step_height, x);
+    let after: Vec<&Frame> = frames.iter().filter(|f| f.t >= SPIN_UP - 1e-9).collect();
+    if after.len() < 2 {
+        bail!("{}: the run ends before the {SPIN_UP} s spin-up is over", case.name);
+    }
+    let s = |metric: &str, error: f64| Score {
+        metric: metric.into(),
+        error,
+    };
+    let mut out = Vec::new();
+    if (yt - y1).abs() <= 0.01 * y1 {
+        let window: Vec<&Frame> = after.iter().copied().filter(|f| f.t <= AVERAGE_END + 1e-9).collect();
+        for x0 in [0.5, 1.0] {
+            let depths: Vec<f64> = window
+                .iter()
+                .filter_map(|f| surface(f, x0, dx))
+                .map(|e| e - bed(x0))
+                .collect();
+            let q: Vec<f64> = window.iter().map(|f| discharge(f, x0, dx)).collect();
+            out.push(s(&format!("depth x={x0:.1}"), (mean(&depths) - y1).abs() / y1));
+            out.push(s(
+                &format!("discharge x={x0:.1}"),
+                (mean(&q) - v1 * y1).abs() / (v1 * y1),
+            ));
+        }
+    } else {
+        let toes: Vec<Option<f64>> = after.iter().map(|f| toe(f, dx, bed, y1, yt, x_outflow - 0.1)).collect();
+        let outside = toes.iter().filter(|t| t.is_none_or(|x| x < 0.1)).count();
+        let found: Vec<f64> = toes.iter().flatten().copied().collect();
+        let mean_toe = mean(&found);
+        let station = (mean_toe + 1.0).min(x_outflow - 0.3);
+        let depths: Vec<f64> = after
+            .iter()
+            .filter_map(|f| surface(f, station, dx))
+            .map(|e| e - bed(station))
+            .collect();
+        out.push(s("depth 1m past toe", (mean(&depths) - yt).abs() / yt));
+        out.push(s("toe outside", outside as f64 / after.len() as f64));
+    }
+    let counts: Vec<f64> = after.iter().map(|f| f.x.len() as f64).collect();
+    let n_mean = mean(&counts);
+    let drift = counts.iter().map(|n| (n - n_mean).abs()).fold(0.0, f64::max) / n_mean;
+    out.push(s("count drift", drift));
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn layer(depth_of: impl Fn(f64) -> f64, dx: f64, length: f64) -> Frame {
+        let mut f = Frame::default();
+        let mut x = 0.5 * dx;
+        while x < length {
+            let mut y = 0.5 * dx;
+            while y < depth_of(x) {
+                f.x.push(x);
+                f.y.push(y);
+                f.u.push(1.0);
+                f.v.push(0.0);
+                y += dx;
+            }
+            x += dx;
+        }
+        f
+    }
+
+    #[test]
+    fn surface_discharge_and_toe_of_a_constructed_jump() {
+        let dx = 0.01;
+        let f = layer(|x| if x < 0.6 { 0.04 } else { 0.15 }, dx, 1.5);
+        assert!((surface(&f, 0.3, dx).unwrap() - 0.04).abs() < 1e-9);
+        assert!((surface(&f, 1.0, dx).unwrap() - 0.15).abs() < 1e-9);
+        // u = 1 m/s over 4 rows of area dx^2 in a strip of 2 columns.
+        assert!((discharge(&f, 0.3, dx) - 0.04).abs() < 1e-9);
+        let t = toe(&f, dx, |_| 0.0, 0.04, 0.15, 1.4).unwrap();
+        assert!((t - 0.605).abs() < dx, "toe {t}");
+    }
+}

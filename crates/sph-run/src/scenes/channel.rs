@@ -1,0 +1,195 @@
+//! Open channel with an inflow layer, an outflow buffer and an optional
+//! abrupt drop (the paper's set-up, Sec. 3 and 4).
+//!
+//! x = 0 is the inflow section: the inflow layer lies upstream of it, the
+//! fluid between it and the outflow section at `length - 2h`, the outflow
+//! buffer beyond. The bed is one polyline of ghost walls: the upper bed at
+//! height s up to the drop, the vertical face, the lower bed at 0, extended
+//! under both buffers so buffer particles have ghosts too.
+//!
+//! The initial state is the inflow layer continued downstream to
+//! `initial_jump_x`, then still tailwater of depth yt moving at Vt (or,
+//! `initially_dry`, the inflow layer alone). Both
+//! regions are lattices with `round(depth / Sigma)` rows spaced to fill the
+//! depth exactly and columns spaced so every particle has the area Sigma^2.
+
+use sph_core::{Inflow, LinearEos, Outflow, ParticleInit, Scene, Slip, Vec2, Wall};
+
+/// The channel as the analysis needs it (written to `run.json` and the frames).
+#[derive(Debug, Clone, Copy, serde::Serialize, PartialEq)]
+pub struct ChannelGeometry {
+    /// Inflow section [m].
+    pub x_inflow: f64,
+    /// Outflow section [m].
+    pub x_outflow: f64,
+    /// Lower bed elevation [m].
+    pub bed_lower: f64,
+    /// Drop position [m] (None: flat bed).
+    pub step_x: Option<f64>,
+    /// Drop height s [m].
+    pub step_height: f64,
+    /// Inflow depth y1 [m].
+    pub y1: f64,
+    /// Inflow velocity V1 [m/s].
+    pub v1: f64,
+    /// Tailwater depth yt [m].
+    pub yt: f64,
+    /// Tailwater velocity Vt [m/s].
+    pub vt: f64,
+    /// Particle spacing [m].
+    pub spacing: f64,
+    /// Smoothing length [m].
+    pub h: f64,
+}
+
+impl ChannelGeometry {
+    /// Bed elevation at `x` [m].
+    pub fn bed(&self, x: f64) -> f64 {
+        match self.step_x {
+            Some(xs) if x < xs => self.bed_lower + self.step_height,
+            _ => self.bed_lower,
+        }
+    }
+}
+
+/// Parameters of [`build`].
+#[derive(Debug, Clone, Copy)]
+pub struct ChannelSpec {
+    /// Inflow section to end of the outflow buffer [m].
+    pub length: f64,
+    /// Domain height [m].
+    pub height: f64,
+    /// Drop position [m].
+    pub step_x: Option<f64>,
+    /// Drop height [m].
+    pub step_height: f64,
+    /// y1 [m].
+    pub y1: f64,
+    /// V1 [m/s].
+    pub v1: f64,
+    /// yt [m].
+    pub yt: f64,
+    /// Vt [m/s].
+    pub vt: f64,
+    /// Initial interface [m].
+    pub initial_jump_x: f64,
+    /// Bed condition.
+    pub slip: Slip,
+    /// Only the inflow layer at t = 0.
+    pub initially_dry: bool,
+}
+
+/// Build the channel into `scene`.
+pub fn build(scene: &mut Scene, spec: &ChannelSpec) -> ChannelGeometry {
+    let (dx, h, eos, g) = (scene.spacing, scene.h, scene.eos, scene.gravity);
+    let step_height = if spec.step_x.is_some() { spec.step_height } else { 0.0 };
+    let upper = step_height;
+    let inflow = Inflow {
+        section_x: 0.0,
+        bed: upper,
+        depth: spec.y1,
+        velocity: spec.v1,
+        k: 0.0,
+        eps: 0.0,
+    };
+    let outflow = Outflow {
+        section_x: spec.length - 2.0 * h,
+        width: 2.0 * h,
+        bed: 0.0,
+        depth: spec.yt,
+        velocity: spec.vt,
+    };
+    let margin = inflow.width(dx, h) + 3.0 * h;
+    let mut points = vec![Vec2::new(-margin, upper)];
+    if let Some(xs) = spec.step_x {
+        points.push(Vec2::new(xs, upper));
+        points.push(Vec2::new(xs, 0.0));
+    }
+    points.push(Vec2::new(spec.length + 3.0 * h, 0.0));
+    scene.walls.push(Wall {
+        points,
+        slip: spec.slip,
+    });
+
+    // Inflow layer and the supercritical stream continuing it.
+    for x in inflow.initial_columns(dx, h) {
+        scene.particles.extend(inflow.column(x, dx, &eos, g));
+    }
+    scene.inflow = Some(inflow);
+    scene.outflow = Some(outflow);
+    scene.bounds = (
+        Vec2::new(-margin - 0.1, -0.05),
+        Vec2::new(spec.length + 0.1, spec.height.max(upper + 2.0 * spec.yt)),
+    );
+    let geometry = ChannelGeometry {
+        x_inflow: 0.0,
+        x_outflow: outflow.section_x,
+        bed_lower: 0.0,
+        step_x: spec.step_x,
+        step_height,
+        y1: spec.y1,
+        v1: spec.v1,
+        yt: spec.yt,
+        vt: spec.vt,
+        spacing: dx,
+        h,
+    };
+    if spec.initially_dry {
+        return geometry;
+    }
+    let jump_x = match spec.step_x {
+        Some(xs) => spec.initial_jump_x.min(xs),
+        None => spec.initial_jump_x,
+    };
+    let dxc = inflow.column_spacing(dx);
+    let mut x = 0.5 * dxc;
+    while x < jump_x {
+        scene.particles.extend(inflow.column(x, dx, &eos, g));
+        x += dxc;
+    }
+    // Tailwater: depth yt over the lower bed (or the upper one on a flat bed).
+    let tail_bed = if spec.step_x.is_some() { 0.0 } else { upper };
+    fill_layer(
+        &mut scene.particles,
+        (jump_x, spec.length),
+        tail_bed,
+        spec.yt,
+        dx,
+        Vec2::new(spec.vt, 0.0),
+        &eos,
+        g,
+    );
+    geometry
+}
+
+/// Fill x in [x0, x1] above `bed` to `depth` with round(depth/dx) rows
+/// spaced to fill the depth exactly and columns spaced dx^2/dy, moving at
+/// `vel`, hydrostatic density.
+#[allow(clippy::too_many_arguments)]
+fn fill_layer(
+    out: &mut Vec<ParticleInit>,
+    (x0, x1): (f64, f64),
+    bed: f64,
+    depth: f64,
+    dx: f64,
+    vel: Vec2,
+    eos: &LinearEos,
+    gravity: Vec2,
+) {
+    let rows = ((depth / dx).round() as usize).max(1);
+    let dy = depth / rows as f64;
+    let dxc = dx * dx / dy;
+    let cols = ((x1 - x0) / dxc).round() as usize;
+    for i in 0..cols {
+        for j in 0..rows {
+            let y = bed + (j as f64 + 0.5) * dy;
+            let rho = eos.density(eos.p0 + eos.rho0 * gravity.y.abs() * (bed + depth - y));
+            out.push(ParticleInit {
+                pos: Vec2::new(x0 + (i as f64 + 0.5) * dxc, y),
+                vel,
+                rho,
+                mass: rho * dx * dx,
+            });
+        }
+    }
+}
