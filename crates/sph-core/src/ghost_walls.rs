@@ -127,33 +127,46 @@ impl GhostWalls {
     /// Signed distance [m] of `x` from the nearest wall segment, positive on
     /// the fluid side (used to detect particles that crossed a wall).
     pub fn signed_distance(&self, x: Vec2) -> Option<Real> {
-        self.nearest_segment(x).map(|(dist, s)| {
-            if s.normal.dot(&(x - s.start)) < 0.0 {
-                -dist
-            } else {
-                dist
-            }
-        })
+        self.nearest_segment(x).map(|(dist, side, _)| if side < 0.0 { -dist } else { dist })
     }
 
-    /// Distance to the nearest segment, and that segment. Where several are
-    /// equally near (the shared end point of a corner), the one that `x` is
-    /// furthest behind wins: at a concave corner the solid is behind either
-    /// face, and at a convex one equally near faces agree on the side.
-    fn nearest_segment(&self, x: Vec2) -> Option<(Real, &Segment)> {
-        let mut best: Option<(Real, Real, &Segment)> = None;
+    /// Distance to the nearest wall point, on which side of the wall `x`
+    /// lies (negative: behind), and the segment to mirror across.
+    ///
+    /// Where several segments are equally near, they share the nearest
+    /// point, a vertex; the side is then read from the sum of their normals
+    /// (the vertex pseudo-normal), which is right for convex and concave
+    /// corners alike and also on the prolongation of a face. The segment
+    /// returned is the one `x` is furthest behind.
+    fn nearest_segment(&self, x: Vec2) -> Option<(Real, Real, &Segment)> {
+        let mut best: Option<(Real, &Segment)> = None;
         for s in &self.segments {
             let (_, dist) = s.closest(x);
-            let side = s.normal.dot(&(x - s.start));
-            let better = match best {
-                None => true,
-                Some((b, b_side, _)) => dist < b - 1e-12 || (dist <= b + 1e-12 && side < b_side),
-            };
-            if better {
-                best = Some((dist, side, s));
+            if best.is_none_or(|(b, _)| dist < b - 1e-12) {
+                best = Some((dist, s));
             }
         }
-        best.map(|(d, _, s)| (d, s))
+        let (dist, first) = best?;
+        let side_of = |s: &Segment| s.normal.dot(&(x - s.start));
+        let mut normal_sum = Vec2::zeros();
+        let mut ties = 0;
+        let mut deepest = first;
+        for s in &self.segments {
+            let (_, d) = s.closest(x);
+            if d <= dist + 1e-12 {
+                ties += 1;
+                normal_sum += s.normal;
+                if side_of(s) < side_of(deepest) {
+                    deepest = s;
+                }
+            }
+        }
+        if ties == 1 {
+            return Some((dist, side_of(first), first));
+        }
+        let (t, _) = first.closest(x);
+        let vertex = first.start + first.dir * t.clamp(0.0, first.len);
+        Some((dist, normal_sum.dot(&(x - vertex)), deepest))
     }
 
     /// If `x` is behind the wall, put it back by mirroring it across the
@@ -168,9 +181,9 @@ impl GhostWalls {
         // At a concave corner one mirror can leave the point behind the
         // other face; a second (at most a third) mirror puts it in front.
         for _ in 0..3 {
-            let (_, s) = self.nearest_segment(*x)?;
+            let (_, vertex_side, s) = self.nearest_segment(*x)?;
             let side = s.normal.dot(&(*x - s.start));
-            if side >= 0.0 {
+            if vertex_side >= 0.0 || side >= 0.0 {
                 break;
             }
             first_depth.get_or_insert(-side);
@@ -339,6 +352,14 @@ mod tests {
     #[test]
     fn signed_distance_sign() {
         let walls = step(0.04);
+        // On the prolongation of the face above the convex edge: fluid.
+        assert!((walls.signed_distance(Vec2::new(1.0, 0.0928)).unwrap() - 0.0528).abs() < 1e-12);
+        assert!(walls.signed_distance(Vec2::new(1.0 - 1e-12, 0.0928)).unwrap() > 0.0);
+        // Below the lower bed's prolongation under the concave foot: solid.
+        assert!(walls.signed_distance(Vec2::new(1.0, -1e-7)).unwrap() < 0.0);
+        assert!(walls.signed_distance(Vec2::new(0.99, -0.01)).unwrap() < 0.0);
+        // In the fan of the convex edge: fluid.
+        assert!(walls.signed_distance(Vec2::new(1.01, 0.05)).unwrap() > 0.0);
         assert!((walls.signed_distance(Vec2::new(0.5, 0.1)).unwrap() - 0.06).abs() < 1e-12);
         assert!(walls.signed_distance(Vec2::new(0.5, 0.02)).unwrap() < 0.0);
         assert!(walls.signed_distance(Vec2::new(1.5, 0.02)).unwrap() > 0.0);
