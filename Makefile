@@ -3,7 +3,26 @@ CARGO ?= cargo
 RELEASE := target/release
 VALIDATION_CASES := $(wildcard cases/validation/*.toml)
 
-.PHONY: help build test demo validate lint clean
+# The paper study: every case of cases/ that reproduces a test of the paper.
+PAPER_CASES := T1 T2 T3 T4 T5 T6 T7 T1b T1-dx015 T1-dx005
+RUNS ?= runs
+PAPER ?= reports/paper
+# Extra `--set` overrides for every paper run, and the spin-up left out of the analysis [s].
+SET ?=
+SPIN_UP ?= 10
+# Threads per run: 1, so that `make -j2 reproduce-paper` runs two cases side by side.
+THREADS ?= 1
+# Vorticity snapshot times [s] per case (the paper's figures).
+SNAPSHOTS_T1 := 6,8,9,12,15
+SNAPSHOTS_T1-dx015 := 6,8,9,12,15
+SNAPSHOTS_T1-dx005 := 8
+SNAPSHOTS_T1b := 15,21,26,30
+SNAPSHOTS_T2 := 5,10,12,16
+SNAPSHOTS_T4 := 15,18,22,24
+SNAPSHOTS_T6 := 30,40,50,60,70,80
+SNAPSHOTS_DEFAULT := 10,20,30
+
+.PHONY: help build test demo validate lint clean reproduce-paper reproduce-paper-quick paper-runs paper-report
 
 help:
 	@echo "make build     release build of the workspace"
@@ -11,6 +30,9 @@ help:
 	@echo "make demo      a short dam break, output in runs/demo"
 	@echo "make validate  validation ladder at three resolutions -> reports/validation/"
 	@echo "make lint      cargo fmt --check and clippy -D warnings"
+	@echo "make reproduce-paper        all paper cases, probes, spectra, figures and reports/paper/REPORT.md"
+	@echo "                            (make -j2 runs two cases side by side; only what is out of date reruns)"
+	@echo "make reproduce-paper-quick  the same chain at 0.015 m spacing for 8 s, into runs-quick/ and reports/paper-quick/"
 
 build:
 	$(CARGO) build --release --workspace
@@ -31,3 +53,56 @@ lint:
 
 clean:
 	rm -rf runs reports/validation/*.svg
+
+# --- The paper study -------------------------------------------------------
+# Per case: cases/C.toml -> RUNS/C/frames.parquet (sph-run) -> probes.parquet
+# (jump-probe) -> spectra.parquet + stats.parquet (jump-spectra) -> figures
+# in PAPER/C/ (jump-chart); then the regime chart and the report.
+
+reproduce-paper: paper-report
+
+reproduce-paper-quick:
+	$(MAKE) reproduce-paper RUNS=runs-quick PAPER=reports/paper-quick SPIN_UP=3 \
+	  SET="--set particles.spacing=0.015 --set time.end=8"
+
+paper-runs: $(foreach c,$(PAPER_CASES),$(RUNS)/$(c)/frames.parquet)
+
+$(RUNS)/%/frames.parquet: cases/%.toml | build
+	$(RELEASE)/sph-run $< --out $(RUNS)/$* --threads $(THREADS) $(SET)
+
+$(RUNS)/%/probes.parquet: $(RUNS)/%/frames.parquet
+	$(RELEASE)/jump-probe $< -o $@ --spin-up $(SPIN_UP)
+
+$(RUNS)/%/stats.parquet: $(RUNS)/%/probes.parquet
+	$(RELEASE)/jump-spectra $< -o $(RUNS)/$*
+
+$(PAPER)/%/pressure.svg: $(RUNS)/%/probes.parquet
+	$(RELEASE)/jump-chart series $< -o $(PAPER)/$* --title $*
+
+$(PAPER)/%/pressure_spectra.svg: $(RUNS)/%/stats.parquet
+	$(RELEASE)/jump-chart spectra $(RUNS)/$*/spectra.parquet $< -o $(PAPER)/$* --title $*
+
+$(PAPER)/%/snapshots.done: $(RUNS)/%/frames.parquet
+	$(RELEASE)/jump-chart snapshots $< --times $(or $(SNAPSHOTS_$*),$(SNAPSHOTS_DEFAULT)) -o $(PAPER)/$* --title $*
+	touch $@
+
+PAPER_FIGURES := $(foreach c,$(PAPER_CASES),$(PAPER)/$(c)/pressure.svg $(PAPER)/$(c)/pressure_spectra.svg \
+  $(PAPER)/$(c)/snapshots.done)
+
+$(PAPER)/regime.svg: $(foreach c,$(PAPER_CASES),$(RUNS)/$(c)/probes.parquet)
+	$(RELEASE)/jump-chart regime --runs $(RUNS) -o $@
+
+$(PAPER)/fig09_T1a_T1b_p26.svg: $(RUNS)/T1/stats.parquet $(RUNS)/T1b/stats.parquet
+	$(RELEASE)/jump-chart compare --label T1a $(RUNS)/T1/spectra.parquet --label T1b $(RUNS)/T1b/spectra.parquet \
+	  --signal p --d 0.26 -o $@
+
+$(PAPER)/resolution_eta_up.svg: $(RUNS)/T1-dx015/stats.parquet $(RUNS)/T1/stats.parquet $(RUNS)/T1-dx005/stats.parquet
+	$(RELEASE)/jump-chart compare --label "spacing 0.015 m" $(RUNS)/T1-dx015/spectra.parquet \
+	  --label "spacing 0.010 m" $(RUNS)/T1/spectra.parquet --label "spacing 0.005 m" $(RUNS)/T1-dx005/spectra.parquet \
+	  --signal eta_up -o $@
+
+paper-report: $(PAPER_FIGURES) $(PAPER)/regime.svg $(PAPER)/fig09_T1a_T1b_p26.svg $(PAPER)/resolution_eta_up.svg
+	$(RELEASE)/jump-chart report --runs $(RUNS) --validation reports/validation/summary.csv -o $(PAPER)
+
+# Keep every intermediate file of the chain (make would delete them otherwise).
+.SECONDARY:

@@ -1,21 +1,24 @@
 //! Walls as ghost (mirror) particles for polylines of straight segments.
 //!
 //! A wall is a polyline with the fluid on its left-hand side. Each fluid
-//! particle within the image radius of a segment gets a mirror image across
-//! that segment. Every image is kept only if it lands in the part of the
-//! solid that belongs to its segment: its nearest point on the whole wall
-//! set lies inside that segment. This one rule handles both kinds of corner:
-//! - at a convex corner (the edge of a step) the solid wedge is split along
-//!   the bisector, so each solid point is covered exactly once, by the face
-//!   nearer to it;
+//! particle within the image radius of a segment, and level with it (its
+//! projection falls on the segment), gets a mirror image across that
+//! segment. The solid is then filled with mass exactly once:
+//! - at a convex corner (the edge of a step) the solid square next to the
+//!   edge lies behind both faces, and both faces' images fill it; each of
+//!   them carries half its source's mass there (weight 1/c, c the number of
+//!   faces whose images reach the point). Every particle beside either face
+//!   keeps its own mirror, so both faces stay impermeable up to the edge.
+//!   (Splitting the square along the bisector instead, each point to the
+//!   nearer face, left the particles beside the face near the edge without
+//!   their own mirror; still water over a step then started to move.)
 //! - at a concave corner (the foot of a step, the corners of a tank) the
-//!   wedge opposite the corner belongs to no segment, and is filled by point
-//!   reflections of the fluid through the corner (the composition of the two
-//!   mirrors), kept where the corner point is the nearest wall point.
+//!   wedge opposite the corner is level with neither face, and is filled by
+//!   point reflections of the fluid through the corner (the composition of
+//!   the two mirrors), kept where the corner point is the nearest wall point.
 //!
-//! Ties (lattice points exactly on a bisector) go to the segment listed
-//! first, so nothing is counted twice. Corners are assumed to be right
-//! angles or flatter; sharper concave corners would need more images.
+//! Corners are assumed to be right angles or flatter; sharper concave
+//! corners would need more images.
 
 use crate::images::{ImageMap, ImageSet};
 use crate::math::{cross, Mat2, Real, Vec2};
@@ -127,7 +130,8 @@ impl GhostWalls {
     /// Signed distance [m] of `x` from the nearest wall segment, positive on
     /// the fluid side (used to detect particles that crossed a wall).
     pub fn signed_distance(&self, x: Vec2) -> Option<Real> {
-        self.nearest_segment(x).map(|(dist, side, _)| if side < 0.0 { -dist } else { dist })
+        self.nearest_segment(x)
+            .map(|(dist, side, _)| if side < 0.0 { -dist } else { dist })
     }
 
     /// Distance to the nearest wall point, on which side of the wall `x`
@@ -216,20 +220,18 @@ impl GhostWalls {
     /// Append to `images` the ghosts of one candidate particle at `x`, whose
     /// own map from its real source is `base` (identity for a real particle).
     pub fn add_ghosts(&self, source: u32, base: &ImageMap, x: Vec2, radius: Real, images: &mut ImageSet) {
-        for (k, s) in self.segments.iter().enumerate() {
+        for s in &self.segments {
             let side = s.normal.dot(&(x - s.start));
-            if !(0.0..radius).contains(&side) {
+            let t = s.dir.dot(&(x - s.start));
+            if !(0.0..radius).contains(&side) || !(0.0..=s.len).contains(&t) {
                 continue;
             }
-            let (_, dist) = s.closest(x);
-            if dist >= radius {
-                continue;
-            }
-            let mirror = ImageMap::mirror(s.start, s.normal, s.no_slip);
+            let mut mirror = ImageMap::mirror(s.start, s.normal, s.no_slip);
             let ghost = mirror.apply(x);
-            if self.nearest(ghost) == Nearest::Interior(k) {
-                images.push(source, mirror.after(base));
-            }
+            // Where two faces of a convex edge both fill the solid next to
+            // it, each of their images carries half the mass.
+            mirror.weight = 1.0 / self.coverage(ghost, radius).max(1) as Real;
+            images.push(source, mirror.after(base));
         }
         for c in &self.corners {
             if (x - c.point).norm() >= radius {
@@ -243,6 +245,20 @@ impl GhostWalls {
             }
         }
     }
+
+    /// Number of segments whose mirror images fill the solid point `q`:
+    /// `q` lies behind the segment, within `radius` of it, and level with it
+    /// (its projection falls on the segment).
+    fn coverage(&self, q: Vec2, radius: Real) -> usize {
+        self.segments
+            .iter()
+            .filter(|s| {
+                let side = s.normal.dot(&(q - s.start));
+                let t = s.dir.dot(&(q - s.start));
+                side < 0.0 && -side < radius && (0.0..=s.len).contains(&t)
+            })
+            .count()
+    }
 }
 
 /// Identity map: a real particle seen as its own image.
@@ -253,6 +269,7 @@ pub fn identity_map() -> ImageMap {
         velocity: Mat2::identity(),
         viscous: Mat2::identity(),
         hydrostatic: false,
+        weight: 1.0,
     }
 }
 
@@ -273,9 +290,9 @@ mod tests {
         }])
     }
 
-    /// Fluid on a lattice around the step; its ghosts must tile the solid
-    /// near the walls exactly once: every solid lattice site within range is
-    /// hit by one ghost, and no fluid site by any.
+    /// Fluid on a lattice around the step; its ghosts must fill the solid
+    /// near the walls exactly once: the image weights at every solid lattice
+    /// site within range add up to one, and no image lands in the fluid.
     #[test]
     fn step_ghosts_tile_the_solid_once() {
         let dx = 0.01;
@@ -296,20 +313,25 @@ mod tests {
         for (k, &x) in fluid.iter().enumerate() {
             walls.add_ghosts(k as u32, &identity_map(), x, radius, &mut images);
         }
-        let ghosts: Vec<Vec2> = images
+        let ghosts: Vec<(Vec2, Real)> = images
             .sources
             .iter()
             .zip(&images.maps)
-            .map(|(&s, m)| m.apply(fluid[s as usize]))
+            .map(|(&s, m)| (m.apply(fluid[s as usize]), m.weight))
             .collect();
         let key = |x: Vec2| ((x.x / dx).floor() as i64, (x.y / dx).floor() as i64);
         let mut counts = std::collections::HashMap::new();
-        for &g in &ghosts {
-            *counts.entry(key(g)).or_insert(0) += 1;
+        for &(g, w) in &ghosts {
+            *counts.entry(key(g)).or_insert(0.0) += w;
             let in_fluid = if g.x < 1.0 { g.y > s } else { g.y > 0.0 };
             assert!(!in_fluid, "ghost {g:?} inside the fluid");
         }
-        assert!(counts.values().all(|&c| c == 1), "a solid site is covered twice");
+        assert!(
+            counts.values().all(|&c| (c - 1.0f64).abs() < 1e-12),
+            "a solid site is covered more or less than once"
+        );
+        // Both faces fill the square next to the convex edge, at half weight.
+        assert!(ghosts.iter().filter(|(_, w)| *w == 0.5).count() > 10);
         // Every solid site within the radius of the wall is covered.
         for i in -30..30 {
             for j in -10..10 {
@@ -317,7 +339,7 @@ mod tests {
                 let in_fluid = if x.x < 1.0 { x.y > s } else { x.y > 0.0 };
                 let d = walls.signed_distance(x).unwrap();
                 if !in_fluid && -d < radius - 1e-9 {
-                    assert_eq!(counts.get(&key(x)), Some(&1), "solid site {x:?} uncovered");
+                    assert_eq!(counts.get(&key(x)), Some(&1.0), "solid site {x:?} uncovered");
                 }
             }
         }

@@ -10,6 +10,12 @@
 //! clamped at the background pressure p0: without it a particle under
 //! tension at the tip of a dam-break front was pulled through the bed.
 //!
+//! An image carries its source's volume m/rho (times its weight, see
+//! [`crate::ghost_walls`]), not its mass: a ghost deep below a step that
+//! mirrors a particle near the surface is denser than its source, and
+//! giving it the source's mass left still water beside the foot of a step
+//! with a spurious horizontal push.
+//!
 //! An image has two velocities. The kinematic one (the mirror of v across
 //! the wall, for any wall) enters continuity and XSPH: it makes the normal
 //! velocity vanish at the wall without inventing a relative motion along it.
@@ -22,7 +28,7 @@
 use rayon::prelude::*;
 
 use crate::eos::LinearEos;
-use crate::math::{Mat2, Vec2};
+use crate::math::{Mat2, Real, Vec2};
 use crate::particles::Particles;
 
 /// How an image is obtained from its source.
@@ -38,6 +44,9 @@ pub struct ImageMap {
     pub viscous: Mat2,
     /// Whether the image pressure gets the hydrostatic correction (walls).
     pub hydrostatic: bool,
+    /// Share of the source's mass the image carries [-] (1, or 1/2 where
+    /// two faces of a wall both fill the same solid region).
+    pub weight: Real,
 }
 
 impl ImageMap {
@@ -49,6 +58,7 @@ impl ImageMap {
             velocity: Mat2::identity(),
             viscous: Mat2::identity(),
             hydrostatic: false,
+            weight: 1.0,
         }
     }
 
@@ -62,6 +72,7 @@ impl ImageMap {
             velocity: reflect,
             viscous: if no_slip { -Mat2::identity() } else { reflect },
             hydrostatic: true,
+            weight: 1.0,
         }
     }
 
@@ -73,6 +84,7 @@ impl ImageMap {
             velocity: self.velocity * first.velocity,
             viscous: self.viscous * first.viscous,
             hydrostatic: self.hydrostatic || first.hydrostatic,
+            weight: self.weight * first.weight,
         }
     }
 
@@ -125,7 +137,7 @@ impl ImageSet {
         let (real_visc, image_visc) = particles.vel_visc.split_at_mut(n_real);
         real_visc.copy_from_slice(real_vel);
         let (real_p, image_p) = particles.p.split_at_mut(n_real);
-        let (_, image_rho) = particles.rho.split_at_mut(n_real);
+        let (real_rho, image_rho) = particles.rho.split_at_mut(n_real);
         let (real_mass, image_mass) = particles.mass.split_at_mut(n_real);
         let (real_id, image_id) = particles.id.split_at_mut(n_real);
         image_pos
@@ -150,7 +162,10 @@ impl ImageSet {
                     real_p[s]
                 };
                 *rho = eos.density(*p);
-                *m = real_mass[s];
+                // The image keeps its source's volume (a mirror preserves
+                // area): where its pressure, and so its density, differ from
+                // the source's, so does its mass.
+                *m = real_mass[s] / real_rho[s] * *rho * map.weight;
                 *id = real_id[s];
             });
     }
