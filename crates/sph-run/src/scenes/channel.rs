@@ -8,8 +8,11 @@
 //! under both buffers so buffer particles have ghosts too.
 //!
 //! The initial state is the inflow layer continued downstream to
-//! `initial_jump_x`, then still tailwater of depth yt moving at Vt (or,
-//! `initially_dry`, the inflow layer alone). Both
+//! `initial_jump_x`, then tailwater with its surface yt above the lower bed
+//! moving at Vt (or, `initially_dry`, the inflow layer alone). With
+//! `initial_jump_x` upstream of the drop the tailwater also covers the upper
+//! bed there, and the stream enters a pool instead of hitting a wall of
+//! water at the drop (which collapses violently onto it). Both
 //! regions are lattices with `round(depth / Sigma)` rows spaced to fill the
 //! depth exactly and columns spaced so every particle has the area Sigma^2.
 
@@ -137,28 +140,52 @@ pub fn build(scene: &mut Scene, spec: &ChannelSpec) -> ChannelGeometry {
     if spec.initially_dry {
         return geometry;
     }
-    let jump_x = match spec.step_x {
-        Some(xs) => spec.initial_jump_x.min(xs),
-        None => spec.initial_jump_x,
-    };
+    let jump_x = spec.initial_jump_x;
     let dxc = inflow.column_spacing(dx);
     let mut x = 0.5 * dxc;
     while x < jump_x {
         scene.particles.extend(inflow.column(x, dx, &eos, g));
         x += dxc;
     }
-    // Tailwater: depth yt over the lower bed (or the upper one on a flat bed).
+    // Tailwater: its surface at yt above the lower bed (or the upper one on
+    // a flat bed); over the upper bed, upstream of a drop, it is yt - s deep.
     let tail_bed = if spec.step_x.is_some() { 0.0 } else { upper };
-    fill_layer(
-        &mut scene.particles,
-        (jump_x, spec.length),
-        tail_bed,
-        spec.yt,
-        dx,
-        Vec2::new(spec.vt, 0.0),
-        &eos,
-        g,
-    );
+    let surface = tail_bed + spec.yt;
+    let vel = Vec2::new(spec.vt, 0.0);
+    match spec.step_x {
+        Some(xs) if jump_x < xs => {
+            fill_layer(
+                &mut scene.particles,
+                (jump_x, xs),
+                upper,
+                surface - upper,
+                dx,
+                vel,
+                &eos,
+                g,
+            );
+            fill_layer(
+                &mut scene.particles,
+                (xs, spec.length),
+                tail_bed,
+                spec.yt,
+                dx,
+                vel,
+                &eos,
+                g,
+            );
+        }
+        _ => fill_layer(
+            &mut scene.particles,
+            (jump_x, spec.length),
+            tail_bed,
+            spec.yt,
+            dx,
+            vel,
+            &eos,
+            g,
+        ),
+    }
     geometry
 }
 
