@@ -52,3 +52,70 @@ fn buffers_hold_a_uniform_supercritical_stream() {
     assert!(info.created > 2 * frames[0].x.len() as u64, "created {}", info.created);
     assert!(info.removed > 0);
 }
+
+/// The density the continuity equation carries must stay the density of the
+/// particle arrangement. On T1 at 0.015 m, 4 s: for particles away from the
+/// bed and the surface (no ghosts needed) the kernel-sum density
+/// sum_j m_j W_ij agrees with the carried density within 5 % on average
+/// (measured: 0.969). With the renormalised gradient in continuity the
+/// particles packed without a pressure response (packing +16 % in 5 s on
+/// T1); with pressure smoothing at theta = 1 every step the ratio fell to
+/// 0.880 in these 4 s.
+#[test]
+fn continuity_density_tracks_the_particle_arrangement() {
+    let set: Vec<String> = ["particles.spacing=0.015", "time.end=4", "output.interval=0.5"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    let case = load_case(&root().join("cases/T1.toml"), &set).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let opts = RunOptions {
+        out: dir.path().to_path_buf(),
+        threads: 0,
+        vtk: false,
+        progress: false,
+        case_text: String::new(),
+    };
+    if let RunOutcome::Stopped(_, e) = run_case(&case, &opts).unwrap() {
+        panic!("stopped: {e}");
+    }
+    let frames = read_frames(&dir.path().join("frames.parquet")).unwrap();
+    let dx = 0.015;
+    let f = frames.last().unwrap();
+    let (ratio, n) = interior_ratio(f, dx);
+    assert!(n > 50, "only {n} interior particles");
+    assert!(
+        (ratio - 1.0).abs() < 0.05,
+        "kernel-sum / carried density = {ratio:.3} over {n} particles"
+    );
+}
+
+/// Mean of kernel-sum over carried density for particles in 0.8 < x < 1.7 m
+/// at least one support above the bed and 1.5 supports below the surface,
+/// and their number.
+fn interior_ratio(f: &sph_run::frames_reader::Frame, dx: f64) -> (f64, usize) {
+    let kernel = sph_core::WendlandC2::new(1.5 * dx);
+    let support = kernel.support();
+    let mass = 1000.0 * dx * dx;
+    let surface = |x0: f64| {
+        (0..f.x.len())
+            .filter(|&k| (f.x[k] - x0).abs() < 2.0 * dx)
+            .map(|k| f.y[k])
+            .fold(0.0, f64::max)
+    };
+    let (mut sum, mut n) = (0.0, 0);
+    for i in 0..f.x.len() {
+        let (x, y) = (f.x[i], f.y[i]);
+        if !(0.8..1.7).contains(&x) || y < support || y > surface(x) - 1.5 * support {
+            continue;
+        }
+        let rho_sum: f64 = (0..f.x.len())
+            .map(|j| ((f.x[j] - x).powi(2) + (f.y[j] - y).powi(2)).sqrt())
+            .filter(|&r| r < support)
+            .map(|r| mass * kernel.value(r))
+            .sum();
+        sum += rho_sum / f.rho[i];
+        n += 1;
+    }
+    (sum / n.max(1) as f64, n)
+}
