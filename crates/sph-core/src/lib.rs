@@ -6,8 +6,18 @@
 //! renormalised kernel gradients, symmetric pressure gradient, laminar (and
 //! turbulent) stresses, the two-stage XSPH predictor-corrector, pressure
 //! smoothing of the non-hydrostatic pressure, ghost-particle walls and
-//! periodic boundaries. The crate does no I/O: a [`Scene`] goes in, a
-//! [`Simulation`] advances it, and the caller reads the particle arrays.
+//! periodic boundaries, the inflow layer and outflow buffer of an open
+//! channel, and the mixing-length and k-epsilon eddy viscosities. The crate
+//! does no I/O: a [`Scene`] goes in, a [`Simulation`] advances it, and the
+//! caller reads the particle arrays.
+//!
+//! Modules, by the paper's method: `kernel`, `eos`, `continuity`,
+//! `momentum` (pressure, laminar and eddy viscous, artificial viscosity),
+//! `renormalise`, `xsph`, `pressure_smoothing`, `velocity_gradient`,
+//! `mixing_length`, `k_epsilon`, `turbulence`; boundaries: `images`,
+//! `ghost_walls`, `periodic`, `inflow`, `outflow`, `buffers`; the step
+//! loop: `neighbours`, `rates` (the fused pair pass), `timestep`, `solver`;
+//! `vorticity` for output.
 //!
 //! ```
 //! use sph_core::{LinearEos, ParticleInit, Periodic, Scene, Simulation, Vec2};
