@@ -438,12 +438,12 @@ impl Simulation {
         self.drho.resize(n, 0.0);
         self.smoothed_vel.resize(n, Vec2::zeros());
         let p = &self.particles;
-        if self.scene.renormalise {
+        if self.scene.turbulence.is_some() {
+            // The gradient pass builds L_i too.
+            self.eddy_viscosity();
+        } else if self.scene.renormalise {
             self.correction.resize(n, Mat2::identity());
             correction_matrices(&p.pos, &p.rho, &p.mass, &self.nl, &self.kernel, &mut self.correction);
-        }
-        if self.scene.turbulence.is_some() {
-            self.eddy_viscosity();
         }
         let p = &self.particles;
         let input = PassInput {
@@ -478,8 +478,8 @@ impl Simulation {
     fn eddy_viscosity(&mut self) {
         let n = self.particles.n_real;
         self.gradients.resize(n, VelocityGradient::default());
+        self.correction.resize(n, Mat2::identity());
         let p = &self.particles;
-        let correction: &[Mat2] = if self.scene.renormalise { &self.correction } else { &[] };
         velocity_gradients(
             &GradientInput {
                 pos: &p.pos,
@@ -488,9 +488,9 @@ impl Simulation {
                 mass: &p.mass,
                 nl: &self.nl,
                 kernel: &self.kernel,
-                correction,
             },
             &mut self.gradients,
+            &mut self.correction,
         );
         let h = self.scene.h;
         let turbulence = self.scene.turbulence.expect("called with a turbulence model");

@@ -6,13 +6,17 @@
 //! velocity, so a no-slip wall shows its shear. The same pass returns the
 //! plain SPH gradient of the constant one, Gamma_i = sum_j V_j gradW_ij,
 //! which vanishes in the interior and grows near a free surface (the mixing
-//! length's damping reads it).
+//! length's damping reads it), and builds the correction L_i itself (one
+//! neighbour loop: G = A L^T with A the uncorrected sum), so the
+//! turbulence models get renormalised gradients whether or not continuity
+//! uses them, and a scene that renormalises both pays one loop for both.
 
 use rayon::prelude::*;
 
 use crate::kernel::WendlandC2;
 use crate::math::{Mat2, Real, Vec2};
 use crate::neighbours::NeighbourList;
+use crate::renormalise::correction_from_moment;
 
 /// Velocity gradient of one particle.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -59,33 +63,40 @@ pub struct GradientInput<'a> {
     pub nl: &'a NeighbourList,
     /// Kernel.
     pub kernel: &'a WendlandC2,
-    /// Gradient corrections L_i (empty: identity).
-    pub correction: &'a [Mat2],
 }
 
-/// Fill `out[i]` for every particle with a neighbour list.
-pub fn velocity_gradients(input: &GradientInput, out: &mut [VelocityGradient]) {
+/// Fill `out[i]` and `correction[i]` (L_i) for every particle with a
+/// neighbour list.
+pub fn velocity_gradients(input: &GradientInput, out: &mut [VelocityGradient], correction: &mut [Mat2]) {
     let k = input.kernel;
-    out.par_iter_mut().enumerate().for_each(|(i, o)| {
-        let (xi, vi) = (input.pos[i], input.vel_visc[i]);
-        let mut a = Mat2::zeros();
-        let mut unity = Vec2::zeros();
-        for &j in input.nl.of(i) {
-            let j = j as usize;
-            let r = xi - input.pos[j];
-            let r_sq = r.norm_squared();
-            if r_sq >= k.support_sq() {
-                continue;
+    out.par_iter_mut()
+        .zip(correction.par_iter_mut())
+        .enumerate()
+        .for_each(|(i, (o, l_out))| {
+            let (xi, vi) = (input.pos[i], input.vel_visc[i]);
+            let mut a = Mat2::zeros();
+            let mut m = Mat2::zeros();
+            let mut unity = Vec2::zeros();
+            for &j in input.nl.of(i) {
+                let j = j as usize;
+                let r = xi - input.pos[j];
+                let r_sq = r.norm_squared();
+                if r_sq >= k.support_sq() {
+                    continue;
+                }
+                let vol = input.mass[j] / input.rho[j];
+                let f = k.gradient_factor(r_sq.sqrt());
+                let grad = r * f;
+                a += vol * (input.vel_visc[j] - vi) * grad.transpose();
+                // M_i = sum_j V_j gradW_ij (x_j - x_i)^T, as in `renormalise`.
+                m -= (vol * f) * (r * r.transpose());
+                unity += vol * grad;
             }
-            let vol = input.mass[j] / input.rho[j];
-            let grad = r * k.gradient_factor(r_sq.sqrt());
-            a += vol * (input.vel_visc[j] - vi) * grad.transpose();
-            unity += vol * grad;
-        }
-        let l = input.correction.get(i).copied().unwrap_or_else(Mat2::identity);
-        *o = VelocityGradient {
-            gradient: a * l.transpose(),
-            unity_gradient: unity.norm(),
-        };
-    });
+            let l = correction_from_moment(m);
+            *l_out = l;
+            *o = VelocityGradient {
+                gradient: a * l.transpose(),
+                unity_gradient: unity.norm(),
+            };
+        });
 }
