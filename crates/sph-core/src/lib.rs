@@ -82,7 +82,7 @@ pub use pressure_smoothing::PressureSmoothing;
 pub use rates::RateMaxima;
 pub use renormalise::{correction_from_moment, moment_matrix, MIN_EIGENVALUE};
 pub use scene::Scene;
-pub use solver::{Simulation, StepStats, GRAZING_DEPTH};
+pub use solver::{PhaseTimes, Simulation, StepStats, GRAZING_DEPTH};
 pub use timestep::TimeStepControl;
 pub use turbulence::Turbulence;
 pub use velocity_gradient::VelocityGradient;

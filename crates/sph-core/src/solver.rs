@@ -17,6 +17,8 @@
 //! With k-epsilon, k and eps advance with the same two stages (implicit
 //! sinks, see [`crate::k_epsilon`]).
 
+use std::time::Instant;
+
 use rayon::prelude::*;
 
 use crate::buffers::OpenBoundaries;
@@ -65,6 +67,22 @@ pub struct StepStats {
     pub removed: u64,
 }
 
+/// Wall time spent in each phase of the step loop [s], summed over the run.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct PhaseTimes {
+    /// Neighbour epochs: sorting, images, cell grid, lists (and buffer exchange).
+    pub neighbours: f64,
+    /// Gradient passes before the interactions: correction matrices, velocity
+    /// gradients, eddy viscosity, k-epsilon rates.
+    pub gradients: f64,
+    /// The fused interaction pass (pressure, viscous, density rate, XSPH sums).
+    pub interactions: f64,
+    /// Pressure smoothing.
+    pub smoothing: f64,
+    /// Predictor and corrector updates, image updates, buffers, wall push-back.
+    pub integration: f64,
+}
+
 /// A running simulation.
 pub struct Simulation {
     scene: Scene,
@@ -96,6 +114,7 @@ pub struct Simulation {
     k0: Vec<Real>,
     eps0: Vec<Real>,
     nu_t_max: Real,
+    phases: PhaseTimes,
     maxima: RateMaxima,
     time: Real,
     stats: StepStats,
@@ -160,6 +179,7 @@ impl Simulation {
             k0: Vec::new(),
             eps0: Vec::new(),
             nu_t_max: 0.0,
+            phases: PhaseTimes::default(),
             maxima: RateMaxima::default(),
             time: 0.0,
             stats: StepStats {
@@ -214,6 +234,11 @@ impl Simulation {
     /// Number of real particles: fluid and buffer.
     pub fn n_real(&self) -> usize {
         self.particles.n_real
+    }
+
+    /// Wall time per phase of the step loop so far.
+    pub fn phase_times(&self) -> PhaseTimes {
+        self.phases
     }
 
     /// Largest eddy viscosity at the last rate evaluation [m^2/s].
@@ -280,6 +305,7 @@ impl Simulation {
 
     /// Take one step of size `dt` [s].
     pub fn step(&mut self, dt: Real) -> Result<(), SphError> {
+        let started = Instant::now();
         let n = self.particles.n_real;
         let eos = self.scene.eos;
         let phi = self.scene.xsph;
@@ -320,9 +346,11 @@ impl Simulation {
                 .prescribe(&mut self.particles, &self.pos0, half, &eos, self.scene.gravity);
         }
         self.images.update(&mut self.particles, &eos, self.scene.gravity);
+        self.phases.integration += started.elapsed().as_secs_f64();
         self.rates()?;
 
         // Corrector with the half-step rates.
+        let started = Instant::now();
         let moved = {
             let p = &mut self.particles;
             let (pos, vel, rho, pr) = (&mut p.pos[..n], &mut p.vel[..n], &mut p.rho[..n], &mut p.p[..n]);
@@ -357,16 +385,21 @@ impl Simulation {
         self.stats.dt_min = self.stats.dt_min.min(dt);
         self.stats.dt_max = self.stats.dt_max.max(dt);
 
+        self.phases.integration += started.elapsed().as_secs_f64();
         if let Some(ps) = self.scene.pressure_smoothing {
             if self.stats.steps % ps.interval as u64 == 0 {
+                let started = Instant::now();
                 self.smooth_pressure(blend(&ps, eos.c0, dt, self.scene.h));
+                self.phases.smoothing += started.elapsed().as_secs_f64();
             }
         }
         // A new neighbour epoch once some particle may have used half the skin.
         if self.moved_since_rebuild > 0.5 * (self.list_radius - self.kernel.support())
             || self.open.column_due(self.scene.spacing, self.scene.h)
         {
+            let started = Instant::now();
             self.rebuild()?;
+            self.phases.neighbours += started.elapsed().as_secs_f64();
         }
         // Rates at t^{n+1}: the next predictor's, and the next time step's maxima.
         self.rates()
@@ -437,6 +470,7 @@ impl Simulation {
         self.acc.resize(n, Vec2::zeros());
         self.drho.resize(n, 0.0);
         self.smoothed_vel.resize(n, Vec2::zeros());
+        let started = Instant::now();
         let p = &self.particles;
         if self.scene.turbulence.is_some() {
             // The gradient pass builds L_i too.
@@ -445,6 +479,8 @@ impl Simulation {
             self.correction.resize(n, Mat2::identity());
             correction_matrices(&p.pos, &p.rho, &p.mass, &self.nl, &self.kernel, &mut self.correction);
         }
+        self.phases.gradients += started.elapsed().as_secs_f64();
+        let started = Instant::now();
         let p = &self.particles;
         let input = PassInput {
             pos: &p.pos,
@@ -467,6 +503,7 @@ impl Simulation {
                 smoothed_vel: &mut self.smoothed_vel,
             },
         );
+        self.phases.interactions += started.elapsed().as_secs_f64();
         if !(self.maxima.speed.is_finite() && self.maxima.acc.is_finite()) {
             return Err(self.first_non_finite());
         }

@@ -27,6 +27,10 @@ struct Args {
     /// No progress output.
     #[arg(long, short)]
     quiet: bool,
+    /// Print the wall time of each phase of the step loop at the end
+    /// (always recorded in run.json as `phases`).
+    #[arg(long)]
+    profile: bool,
 }
 
 fn main() -> ExitCode {
@@ -46,7 +50,13 @@ fn main() -> ExitCode {
         progress: !args.quiet,
         case_text,
     };
-    match run_case(&case, &opts) {
+    let outcome = run_case(&case, &opts);
+    if args.profile {
+        if let Ok(RunOutcome::Finished(info) | RunOutcome::Stopped(info, _)) = &outcome {
+            print_profile(info);
+        }
+    }
+    match outcome {
         Ok(RunOutcome::Finished(info)) => {
             eprintln!(
                 "{}: {} steps, {:.3} s simulated in {:.1} s ({:.2e} particle-steps/s); output in {}",
@@ -72,4 +82,24 @@ fn main() -> ExitCode {
             ExitCode::from(1)
         }
     }
+}
+
+/// Per-phase wall time of the step loop, per step and per particle-step.
+fn print_profile(info: &sph_run::RunInfo) {
+    let steps = info.steps.max(1) as f64;
+    let particle_steps = steps * info.fluid_particles.max(1.0);
+    eprintln!("phase          wall [s]   share   per step [us]   per particle-step [ns]");
+    let total: f64 = info.phases.iter().map(|(_, t)| t).sum();
+    for (name, t) in &info.phases {
+        eprintln!(
+            "{name:<13} {t:>9.2} {:>6.1} % {:>14.1} {:>20.1}",
+            100.0 * t / total.max(1e-12),
+            1e6 * t / steps,
+            1e9 * t / particle_steps
+        );
+    }
+    eprintln!(
+        "{:<13} {:>9.2}   (step loop {:.2} s, output {:.2} s, set-up {:.2} s)",
+        "sum", total, info.wall_s, info.output_s, info.setup_s
+    );
 }

@@ -42,6 +42,9 @@ pub struct RunInfo {
     pub wall_pushes: u64,
     /// Particles found on a wall (behind it by less than 1 % of a spacing) and put back.
     pub wall_contacts: u64,
+    /// Wall time per phase of the step loop [s]: neighbours, gradients,
+    /// interactions, smoothing, integration (see `sph_core::PhaseTimes`).
+    pub phases: Vec<(String, f64)>,
     /// Particles created by the inflow layer.
     pub created: u64,
     /// Particles removed by the outflow buffer.

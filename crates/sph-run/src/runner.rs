@@ -133,6 +133,19 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
         rebuilds: stats.rebuilds,
         wall_pushes: stats.wall_pushes,
         wall_contacts: stats.wall_contacts,
+        phases: {
+            let t = sim.phase_times();
+            [
+                ("neighbours", t.neighbours),
+                ("gradients", t.gradients),
+                ("interactions", t.interactions),
+                ("smoothing", t.smoothing),
+                ("integration", t.integration),
+            ]
+            .iter()
+            .map(|(n, v)| (n.to_string(), *v))
+            .collect()
+        },
         created: stats.created,
         removed: stats.removed,
         frames: n_written,
