@@ -32,6 +32,8 @@ pub struct PassInput<'a> {
     pub mass: &'a [Real],
     /// Eddy viscosities nu_T [m^2/s] (read only by scenes with turbulence).
     pub nu_t: &'a [Real],
+    /// Particle ids (an image carries its source's id).
+    pub id: &'a [u32],
     /// Neighbour lists of the real particles.
     pub nl: &'a NeighbourList,
     /// Kernel.
@@ -63,6 +65,10 @@ pub struct PassOutput<'a> {
     pub drho: &'a mut [Real],
     /// Shepard average of the velocity around i [m/s].
     pub smoothed_vel: &'a mut [Vec2],
+    /// Fluid around i: sum_j V_j W_ij over the neighbours that are neither
+    /// i nor its own images [-]; about 0.75 inside the fluid, 0.3 at a flat
+    /// free surface, near 0 for a drop in the air.
+    pub fluid_support: &'a mut [Real],
 }
 
 /// Maxima over the real particles, for the time step and blow-up checks.
@@ -129,9 +135,9 @@ fn run<const VISC: u8, const AV: bool, const RENORM: bool>(
     out.acc
         .par_iter_mut()
         .zip(out.drho.par_iter_mut())
-        .zip(out.smoothed_vel.par_iter_mut())
+        .zip(out.smoothed_vel.par_iter_mut().zip(out.fluid_support.par_iter_mut()))
         .enumerate()
-        .map(|(i, ((acc_out, drho_out), sm_out))| {
+        .map(|(i, ((acc_out, drho_out), (sm_out, support_out)))| {
             let xi = input.pos[i];
             let vi = input.vel[i];
             let rho_i = input.rho[i];
@@ -145,6 +151,8 @@ fn run<const VISC: u8, const AV: bool, const RENORM: bool>(
             let mut acc = terms.gravity;
             let mut drho = 0.0;
             let mut shepard = ShepardSum::with_self(input.mass[i] / rho_i, w0, vi);
+            let id_i = input.id[i];
+            let mut support = 0.0;
             for &j in input.nl.of(i) {
                 let j = j as usize;
                 let rij = xi - input.pos[j];
@@ -182,10 +190,14 @@ fn run<const VISC: u8, const AV: bool, const RENORM: bool>(
                 }
                 drho += density_rate(mj, vij, if RENORM { li * grad } else { grad });
                 shepard.add(mj / rho_j, w, vj);
+                if input.id[j] != id_i {
+                    support += mj / rho_j * w;
+                }
             }
             *acc_out = acc;
             *drho_out = drho;
             *sm_out = shepard.average();
+            *support_out = support;
             RateMaxima {
                 speed: vi.norm(),
                 acc: acc.norm(),

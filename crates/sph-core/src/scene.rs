@@ -49,6 +49,11 @@ pub struct Scene {
     pub outflow: Option<Outflow>,
     /// Turbulence closure (None: laminar viscosity only).
     pub turbulence: Option<Turbulence>,
+    /// Fluid support sum_j V_j W_ij (neighbours other than the particle and
+    /// its own images) below which a fluid particle counts as spray and its
+    /// density is reset to that of p0 (None: never). A flat free surface
+    /// has about 0.3, the interior about 0.75.
+    pub spray_threshold: Option<Real>,
     /// Domain box [m]: a particle outside it is a blow-up.
     pub bounds: (Vec2, Vec2),
     /// Largest accepted |rho/rho0 - 1| before the run is stopped.
@@ -79,6 +84,7 @@ impl Scene {
             inflow: None,
             outflow: None,
             turbulence: None,
+            spray_threshold: None,
             bounds: (Vec2::new(-1e3, -1e3), Vec2::new(1e3, 1e3)),
             density_band: 0.3,
             skin: 0.1,

@@ -61,6 +61,9 @@ pub struct StepStats {
     /// [`GRAZING_DEPTH`] spacings, and put back: a particle sliding along
     /// the wall, where its mirror image no longer repels it.
     pub wall_contacts: u64,
+    /// Density resets of particles with almost no fluid around them
+    /// (see `Scene::spray_threshold`).
+    pub spray_resets: u64,
     /// Particles created by the inflow layer.
     pub created: u64,
     /// Particles removed by the outflow buffer.
@@ -105,6 +108,7 @@ pub struct Simulation {
     acc: Vec<Vec2>,
     drho: Vec<Real>,
     smoothed_vel: Vec<Vec2>,
+    fluid_support: Vec<Real>,
     correction: Vec<Mat2>,
     scratch: Vec<Real>,
     open: OpenBoundaries,
@@ -170,6 +174,7 @@ impl Simulation {
             acc: Vec::new(),
             drho: Vec::new(),
             smoothed_vel: Vec::new(),
+            fluid_support: Vec::new(),
             correction: Vec::new(),
             scratch: Vec::new(),
             open,
@@ -189,6 +194,7 @@ impl Simulation {
                 rebuilds: 0,
                 wall_pushes: 0,
                 wall_contacts: 0,
+                spray_resets: 0,
                 created: 0,
                 removed: 0,
             },
@@ -371,6 +377,7 @@ impl Simulation {
                 .reduce(|| 0.0, Real::max)
         };
         self.moved_since_rebuild += moved;
+        self.relax_spray();
         self.advance_turbulence(dt);
         if !self.open.is_empty() {
             let g = self.scene.gravity;
@@ -403,6 +410,30 @@ impl Simulation {
         }
         // Rates at t^{n+1}: the next predictor's, and the next time step's maxima.
         self.rates()
+    }
+
+    /// A fluid particle with almost no fluid around it (a drop in the air,
+    /// or one left in the air pocket under a plunging jet) is at the
+    /// pressure of the air: its density is reset to that of p0. Without
+    /// this, the continuity equation keeps whatever density such a particle
+    /// had (it has no neighbours to change it), and at a concave corner,
+    /// where three of its neighbours are its own images, a compressed
+    /// particle stayed compressed until the run stopped (rho 1.3 rho0 at
+    /// the foot of the drop on every paper case).
+    fn relax_spray(&mut self) {
+        let Some(threshold) = self.scene.spray_threshold else {
+            return;
+        };
+        let eos = self.scene.eos;
+        let rho_air = eos.density(eos.p0);
+        let p = &mut self.particles;
+        for i in 0..p.n_real {
+            if self.fluid_support[i] < threshold && p.kind[i] == Kind::Fluid {
+                p.rho[i] = rho_air;
+                p.p[i] = eos.p0;
+                self.stats.spray_resets += 1;
+            }
+        }
     }
 
     /// Advance k and eps of the fluid particles by `dt` from the start of
@@ -470,6 +501,7 @@ impl Simulation {
         self.acc.resize(n, Vec2::zeros());
         self.drho.resize(n, 0.0);
         self.smoothed_vel.resize(n, Vec2::zeros());
+        self.fluid_support.resize(n, 0.0);
         let started = Instant::now();
         let p = &self.particles;
         if self.scene.turbulence.is_some() {
@@ -490,6 +522,7 @@ impl Simulation {
             p: &p.p,
             mass: &p.mass,
             nu_t: &p.nu_t,
+            id: &p.id,
             nl: &self.nl,
             kernel: &self.kernel,
             correction: &self.correction,
@@ -501,6 +534,7 @@ impl Simulation {
                 acc: &mut self.acc,
                 drho: &mut self.drho,
                 smoothed_vel: &mut self.smoothed_vel,
+                fluid_support: &mut self.fluid_support,
             },
         );
         self.phases.interactions += started.elapsed().as_secs_f64();

@@ -157,6 +157,9 @@ pub struct NumericsSection {
     pub skin: f64,
     /// Pressure smoothing.
     pub pressure_smoothing: SmoothingSection,
+    /// Fluid support below which a particle is spray and gets the density
+    /// of p0 (0: off).
+    pub spray_threshold: f64,
 }
 
 impl Default for NumericsSection {
@@ -168,6 +171,7 @@ impl Default for NumericsSection {
             cfl: 0.25,
             skin: 0.1,
             pressure_smoothing: SmoothingSection::default(),
+            spray_threshold: 0.0,
         }
     }
 }
@@ -457,6 +461,13 @@ fn check_case(case: &Case, file: &str) -> Result<(), CaseError> {
     }
     if case.fluid.viscosity < 0.0 {
         return invalid("fluid.viscosity", case.fluid.viscosity, "must not be negative");
+    }
+    if !(0.0..0.3).contains(&case.numerics.spray_threshold) {
+        return invalid(
+            "numerics.spray_threshold",
+            case.numerics.spray_threshold,
+            "must lie in [0, 0.3) (a flat free surface has about 0.3)",
+        );
     }
     if !(0.0..=1.0).contains(&case.numerics.xsph) {
         return invalid("numerics.xsph", case.numerics.xsph, "must lie in [0, 1]");

@@ -42,6 +42,8 @@ pub struct RunInfo {
     pub wall_pushes: u64,
     /// Particles found on a wall (behind it by less than 1 % of a spacing) and put back.
     pub wall_contacts: u64,
+    /// Density resets of spray particles (`numerics.spray_threshold`).
+    pub spray_resets: u64,
     /// Wall time per phase of the step loop [s]: neighbours, gradients,
     /// interactions, smoothing, integration (see `sph_core::PhaseTimes`).
     pub phases: Vec<(String, f64)>,

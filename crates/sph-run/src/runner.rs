@@ -133,6 +133,7 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
         rebuilds: stats.rebuilds,
         wall_pushes: stats.wall_pushes,
         wall_contacts: stats.wall_contacts,
+        spray_resets: stats.spray_resets,
         phases: {
             let t = sim.phase_times();
             [

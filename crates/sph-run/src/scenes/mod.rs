@@ -71,6 +71,7 @@ pub fn build_scene(case: &Case) -> BuiltScene {
     scene.renormalise = n.renormalise;
     scene.artificial_viscosity = n.artificial_viscosity;
     scene.skin = n.skin;
+    scene.spray_threshold = (n.spray_threshold > 0.0).then_some(n.spray_threshold);
     scene.time_step = TimeStepControl {
         cfl: n.cfl,
         ..TimeStepControl::default()
