@@ -63,10 +63,15 @@ fn buffers_hold_a_uniform_supercritical_stream() {
 /// 0.880 in these 4 s.
 #[test]
 fn continuity_density_tracks_the_particle_arrangement() {
-    let set: Vec<String> = ["particles.spacing=0.015", "time.end=4", "output.interval=0.5"]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
+    let set: Vec<String> = [
+        "particles.spacing=0.015",
+        "time.end=4",
+        "output.interval=0.5",
+        "scene.initially_dry=false",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
     let case = load_case(&root().join("cases/T1.toml"), &set).unwrap();
     let dir = tempfile::tempdir().unwrap();
     let opts = RunOptions {
