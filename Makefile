@@ -62,13 +62,16 @@ clean:
 reproduce-paper: paper-report
 
 reproduce-paper-quick:
-	$(MAKE) reproduce-paper RUNS=runs-quick PAPER=reports/paper-quick SPIN_UP=3 \
+	$(MAKE) -k reproduce-paper RUNS=runs-quick PAPER=reports/paper-quick SPIN_UP=3 \
 	  SET="--set particles.spacing=0.015 --set time.end=8"
 
 paper-runs: $(foreach c,$(PAPER_CASES),$(RUNS)/$(c)/frames.parquet)
 
+# A run the solver stopped (exit 3) keeps its files for diagnosis, but its
+# frames are renamed so that make does not take the case for done.
 $(RUNS)/%/frames.parquet: cases/%.toml | build
-	$(RELEASE)/sph-run $< --out $(RUNS)/$* --threads $(THREADS) $(SET)
+	$(RELEASE)/sph-run $< --out $(RUNS)/$* --threads $(THREADS) $(SET) || \
+	  { status=$$?; [ -f $@ ] && mv $@ $(RUNS)/$*/frames.stopped.parquet; exit $$status; }
 
 $(RUNS)/%/probes.parquet: $(RUNS)/%/frames.parquet
 	$(RELEASE)/jump-probe $< -o $@ --spin-up $(SPIN_UP)
