@@ -26,6 +26,9 @@ pub struct Outflow {
     pub depth: Real,
     /// Tailwater velocity Vt [m/s].
     pub velocity: Real,
+    /// Hold the level like a tailgate: buffer particles above the tailwater
+    /// surface (bed + yt) spill and are removed at once.
+    pub weir: bool,
 }
 
 impl Outflow {
@@ -39,9 +42,10 @@ impl Outflow {
         Vec2::new(self.velocity, 0.0)
     }
 
-    /// Whether a buffer particle at `x` has left the buffer.
+    /// Whether a buffer particle at `x` has left the buffer (downstream,
+    /// or over the weir).
     pub fn has_left(&self, x: Vec2) -> bool {
-        x.x > self.section_x + self.width
+        x.x > self.section_x + self.width || (self.weir && x.y > self.bed + self.depth)
     }
 }
 
@@ -57,6 +61,7 @@ mod tests {
             bed: 0.0,
             depth: 0.1663,
             velocity: 0.406,
+            weir: false,
         };
         let eos = LinearEos {
             rho0: 1000.0,
@@ -68,5 +73,10 @@ mod tests {
         assert_eq!(out.pressure(0.3, &eos, g), 0.0);
         assert!(!out.has_left(Vec2::new(1.99, 0.1)));
         assert!(out.has_left(Vec2::new(2.0001, 0.1)));
+        // Only with the weir does a particle above the tailwater surface spill.
+        assert!(!out.has_left(Vec2::new(1.98, 0.17)));
+        let weir = Outflow { weir: true, ..out };
+        assert!(weir.has_left(Vec2::new(1.98, 0.17)));
+        assert!(!weir.has_left(Vec2::new(1.98, 0.16)));
     }
 }

@@ -319,6 +319,10 @@ pub enum SceneSection {
         /// Start with only the inflow layer: the stream runs into a dry channel.
         #[serde(default)]
         initially_dry: bool,
+        /// The outflow buffer also removes particles above the tailwater
+        /// surface, like a tailgate at level yt.
+        #[serde(default)]
+        tailwater_weir: bool,
     },
 }
 

@@ -80,6 +80,8 @@ pub struct ChannelSpec {
     pub slip: Slip,
     /// Only the inflow layer at t = 0.
     pub initially_dry: bool,
+    /// Outflow buffer holds the tailwater level like a tailgate.
+    pub weir: bool,
 }
 
 /// Build the channel into `scene`.
@@ -101,6 +103,7 @@ pub fn build(scene: &mut Scene, spec: &ChannelSpec) -> ChannelGeometry {
         bed: 0.0,
         depth: spec.yt,
         velocity: spec.vt,
+        weir: spec.weir,
     };
     let margin = inflow.width(dx, h) + 3.0 * h;
     let mut points = vec![Vec2::new(-margin, upper)];

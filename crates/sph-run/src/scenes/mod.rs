@@ -107,6 +107,7 @@ pub fn build_scene(case: &Case) -> BuiltScene {
             initial_jump_x,
             bed,
             initially_dry,
+            tailwater_weir,
         } => {
             let step_x = step_x.filter(|_| *step_height > 0.0);
             let spec = ChannelSpec {
@@ -120,6 +121,7 @@ pub fn build_scene(case: &Case) -> BuiltScene {
                 vt: tailwater_velocity.unwrap_or(inflow_velocity * inflow_depth / tailwater_depth),
                 initial_jump_x: initial_jump_x.or(step_x).unwrap_or(0.5 * length),
                 initially_dry: *initially_dry,
+                weir: *tailwater_weir,
                 slip: match bed {
                     BedCondition::NoSlip => Slip::NoSlip,
                     BedCondition::FreeSlip => Slip::FreeSlip,
