@@ -82,16 +82,8 @@ impl OpenBoundaries {
     /// move buffer particles with their own prescribed velocity).
     pub fn prescribe(&self, p: &mut Particles, pos0: &[Vec2], dt: Real, eos: &LinearEos, gravity: Vec2) {
         for (i, &x0) in pos0.iter().enumerate().take(p.n_real) {
-            let (v, pressure) = match p.kind[i] {
-                Kind::Fluid => continue,
-                Kind::Inflow => {
-                    let inflow = self.inflow.as_ref().expect("inflow particle without inflow");
-                    (inflow.velocity_vector(), inflow.pressure(p.pos[i].y, eos, gravity))
-                }
-                Kind::Outflow => {
-                    let out = self.outflow.as_ref().expect("outflow particle without outflow");
-                    (out.velocity_vector(), out.pressure(p.pos[i].y, eos, gravity))
-                }
+            let Some((v, pressure)) = self.prescribed(p.kind[i], p.pos[i].y, eos, gravity) else {
+                continue;
             };
             p.vel[i] = v;
             p.pos[i] = x0 + dt * v;
@@ -103,13 +95,26 @@ impl OpenBoundaries {
     /// Restore the prescribed pressure (after a filter touched it).
     pub fn restore_pressure(&self, p: &mut Particles, eos: &LinearEos, gravity: Vec2) {
         for i in 0..p.n_real {
-            let pressure = match p.kind[i] {
-                Kind::Fluid => continue,
-                Kind::Inflow => self.inflow.as_ref().unwrap().pressure(p.pos[i].y, eos, gravity),
-                Kind::Outflow => self.outflow.as_ref().unwrap().pressure(p.pos[i].y, eos, gravity),
-            };
-            p.p[i] = pressure;
-            p.rho[i] = eos.density(pressure);
+            if let Some((_, pressure)) = self.prescribed(p.kind[i], p.pos[i].y, eos, gravity) {
+                p.p[i] = pressure;
+                p.rho[i] = eos.density(pressure);
+            }
+        }
+    }
+
+    /// Velocity and pressure a particle of `kind` at elevation `y` is held
+    /// at (None: fluid, which is free).
+    fn prescribed(&self, kind: Kind, y: Real, eos: &LinearEos, gravity: Vec2) -> Option<(Vec2, Real)> {
+        match kind {
+            Kind::Fluid => None,
+            Kind::Inflow => {
+                let inflow = self.inflow.as_ref().expect("inflow particle without inflow");
+                Some((inflow.velocity_vector(), inflow.pressure(y, eos, gravity)))
+            }
+            Kind::Outflow => {
+                let out = self.outflow.as_ref().expect("outflow particle without outflow");
+                Some((out.velocity_vector(), out.pressure(y, eos, gravity)))
+            }
         }
     }
 

@@ -29,10 +29,6 @@ pub struct Inflow {
     pub depth: Real,
     /// Inflow velocity V1 [m/s] (positive: towards +x).
     pub velocity: Real,
-    /// Turbulent kinetic energy of the entering fluid [m^2/s^2].
-    pub k: Real,
-    /// Dissipation rate of the entering fluid [m^2/s^3].
-    pub eps: Real,
 }
 
 impl Inflow {
@@ -112,8 +108,6 @@ mod tests {
             bed: 0.032,
             depth: 0.035,
             velocity: 1.93,
-            k: 0.0,
-            eps: 0.0,
         }
     }
 

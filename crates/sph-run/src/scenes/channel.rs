@@ -94,8 +94,6 @@ pub fn build(scene: &mut Scene, spec: &ChannelSpec) -> ChannelGeometry {
         bed: upper,
         depth: spec.y1,
         velocity: spec.v1,
-        k: 0.0,
-        eps: 0.0,
     };
     let outflow = Outflow {
         section_x: spec.length - 2.0 * h,

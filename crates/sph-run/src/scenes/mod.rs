@@ -132,7 +132,7 @@ pub fn build_scene(case: &Case) -> BuiltScene {
             *inflow_depth
         }
     };
-    scene.turbulence = turbulence(case, &mut scene, channel_geometry.as_ref(), reference_length);
+    scene.turbulence = turbulence(case, channel_geometry.as_ref(), reference_length);
     let mut geometry = geometry_of(&scene, reference_length);
     geometry.channel = channel_geometry;
     BuiltScene { scene, geometry }
@@ -162,13 +162,9 @@ fn geometry_of(scene: &Scene, reference_length: f64) -> Geometry {
     }
 }
 
-/// The turbulence closure of the case; k-epsilon also sets the inflow k and eps.
-fn turbulence(
-    case: &Case,
-    scene: &mut Scene,
-    channel: Option<&ChannelGeometry>,
-    reference_length: f64,
-) -> Option<Turbulence> {
+/// The turbulence closure of the case (k-epsilon: with the inflow k and eps,
+/// which the solver gives every created inflow particle).
+fn turbulence(case: &Case, channel: Option<&ChannelGeometry>, reference_length: f64) -> Option<Turbulence> {
     let t = &case.turbulence;
     match t.model {
         TurbulenceModel::None => None,
@@ -190,10 +186,6 @@ fn turbulence(
             };
             let (speed, depth) = channel.map_or((1.0, reference_length), |c| (c.v1, c.y1));
             let (k_in, eps_in) = model.stream_values(speed, t.intensity, t.length_scale * depth);
-            if let Some(inflow) = scene.inflow.as_mut() {
-                inflow.k = k_in;
-                inflow.eps = eps_in;
-            }
             Some(Turbulence::KEpsilon { model, k_in, eps_in })
         }
     }
