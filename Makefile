@@ -7,9 +7,10 @@ VALIDATION_CASES := $(wildcard cases/validation/*.toml)
 PAPER_CASES := T1 T2 T3 T4 T5 T6 T7 T1b T1-dx015 T1-dx005
 RUNS ?= runs
 PAPER ?= reports/paper
-# Extra `--set` overrides for every paper run, and the spin-up left out of the analysis [s].
+# Extra `--set` overrides for every paper run, and the spin-up left out of the analysis [s]:
+# the channel fills from dry by about 12 s and the tailgate has the level at yt by about 30 s.
 SET ?=
-SPIN_UP ?= 10
+SPIN_UP ?= 30
 # Threads per run: 1, so that `make -j2 reproduce-paper` runs two cases side by side.
 THREADS ?= 1
 # Vorticity snapshot times [s] per case (the paper's figures).
@@ -68,9 +69,10 @@ reproduce-paper-quick:
 paper-runs: $(foreach c,$(PAPER_CASES),$(RUNS)/$(c)/frames.parquet)
 
 # A run the solver stopped (exit 3) keeps its files for diagnosis, but its
-# frames are renamed so that make does not take the case for done.
+# frames are renamed so that make does not take the case for done. A run
+# that was killed or interrupted carries on from its checkpoint (--resume).
 $(RUNS)/%/frames.parquet: cases/%.toml | build
-	$(RELEASE)/sph-run $< --out $(RUNS)/$* --threads $(THREADS) $(SET) || \
+	$(RELEASE)/sph-run $< --out $(RUNS)/$* --threads $(THREADS) --resume $(SET) || \
 	  { status=$$?; [ -f $@ ] && mv $@ $(RUNS)/$*/frames.stopped.parquet; exit $$status; }
 
 $(RUNS)/%/probes.parquet: $(RUNS)/%/frames.parquet

@@ -11,8 +11,9 @@
 use crate::eos::LinearEos;
 use crate::inflow::Inflow;
 use crate::math::{Real, Vec2};
-use crate::outflow::Outflow;
+use crate::outflow::{Outflow, TailgateState};
 use crate::particles::{Kind, Particles};
+use crate::state::OpenState;
 
 /// Inflow and outflow of a scene and the state of the inflow layer.
 #[derive(Debug, Clone)]
@@ -31,6 +32,10 @@ pub struct OpenBoundaries {
     pub created: u64,
     /// Particles removed so far.
     pub removed: u64,
+    /// State of the outflow's level control.
+    pub tailgate: TailgateState,
+    /// Scratch of the level measurement.
+    scratch: Vec<(u32, Real)>,
 }
 
 impl OpenBoundaries {
@@ -69,7 +74,49 @@ impl OpenBoundaries {
             next_id: n_initial as u32,
             created: 0,
             removed: 0,
+            tailgate: TailgateState::default(),
+            scratch: Vec::new(),
         }
+    }
+
+    /// Let the outflow's tailgate (if any) adjust the buffer head from the
+    /// depth at its station at `time` [s].
+    pub fn control_level(&mut self, p: &Particles, spacing: Real, time: Real) {
+        let Some(out) = self.outflow.as_mut() else { return };
+        let Some(gate) = out.tailgate else { return };
+        let depth = gate.measure(&p.pos[..p.n_real], out.bed, spacing, &mut self.scratch);
+        gate.update(&mut self.tailgate, out, depth, time);
+    }
+
+    /// The running state (for a checkpoint).
+    pub fn state(&self) -> OpenState {
+        OpenState {
+            last_column_x: self.last_column_x,
+            next_id: self.next_id,
+            created: self.created,
+            removed: self.removed,
+            outflow_head: self.outflow.map(|o| (o.depth, o.velocity)),
+            tailgate: (self.tailgate.filtered, self.tailgate.last_time),
+        }
+    }
+
+    /// Carry on from a saved state.
+    pub fn restore(&mut self, s: &OpenState) {
+        self.last_column_x = s.last_column_x;
+        self.next_id = s.next_id;
+        self.created = s.created;
+        self.removed = s.removed;
+        if let (Some(out), Some((depth, velocity))) = (self.outflow.as_mut(), s.outflow_head) {
+            out.depth = depth;
+            out.velocity = velocity;
+        }
+        self.tailgate.filtered = s.tailgate.0;
+        self.tailgate.last_time = s.tailgate.1;
+    }
+
+    /// The outflow buffer's current head [m] (None: no outflow).
+    pub fn outflow_head(&self) -> Option<Real> {
+        self.outflow.map(|o| o.depth)
     }
 
     /// True when the scene has neither buffer.

@@ -7,8 +7,17 @@
 //! buffer particles. A particle that leaves the buffer is removed.
 //!
 //! In the mean the buffer passes Vt times the depth that arrives at it, so
-//! with Vt = q / yt mass conservation alone holds the tailwater at yt; the
-//! frozen hydrostatic pressure transmits the matching momentum flux.
+//! with Vt = q / yt mass conservation alone would hold the tailwater at yt;
+//! the frozen hydrostatic pressure transmits the matching momentum flux.
+//! In practice the channel's friction (laminar, eddy and artificial
+//! viscosity) makes the surface fall towards the buffer, and the tailwater
+//! upstream settles a few per cent above yt (5 % on T1 after 40 s).
+//!
+//! The optional [`Tailgate`] does what the laboratory does: it measures the
+//! tailwater depth at a station upstream of the buffer and slowly raises or
+//! lowers the buffer's head (and with it the frozen pressure, the weir
+//! level and the frozen velocity q / head) until the depth at the station
+//! is yt. It is an integral controller on a low-pass filtered depth.
 
 use crate::eos::LinearEos;
 use crate::math::{Real, Vec2};
@@ -29,6 +38,99 @@ pub struct Outflow {
     /// Hold the level like a tailgate: buffer particles above the tailwater
     /// surface (bed + yt) spill and are removed at once.
     pub weir: bool,
+    /// Level control of the head (None: the head stays yt).
+    pub tailgate: Option<Tailgate>,
+}
+
+/// An integral controller that sets the buffer's head so that the tailwater
+/// depth at a station upstream of the buffer is the target yt.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tailgate {
+    /// Station where the depth is measured [m].
+    pub station_x: Real,
+    /// Half-width of the measuring window around the station [m].
+    pub half_width: Real,
+    /// Target depth at the station [m] (Table 1's yt).
+    pub target: Real,
+    /// Discharge per unit width the buffer passes at the target, Vt yt [m^2/s].
+    pub discharge: Real,
+    /// Integral time: a depth error e moves the head by e per this time [s].
+    pub response_time: Real,
+    /// Time constant of the low-pass filter on the measured depth [s].
+    pub filter_time: Real,
+}
+
+/// The controller's state (part of a checkpoint).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct TailgateState {
+    /// Filtered depth at the station [m]; None until the station is wet.
+    pub filtered: Option<Real>,
+    /// Time of the last update [s].
+    pub last_time: Real,
+}
+
+impl Tailgate {
+    /// Fraction of the target depth the station must first reach before the
+    /// controller engages: a channel filling from dry has no level to hold,
+    /// and integrating the error while it fills winds the head up (at 0.9
+    /// the head rose to 1.06 yt on T1 by 12 s and the level overshot).
+    pub const ENGAGE: Real = 1.0;
+    /// The head stays within this factor of the target either way.
+    pub const RANGE: Real = 1.5;
+
+    /// Update the buffer `out` at `time` from the depth `measured` at the
+    /// station [m].
+    pub fn update(&self, state: &mut TailgateState, out: &mut Outflow, measured: Real, time: Real) {
+        let dt = (time - state.last_time).max(0.0);
+        state.last_time = time;
+        let filtered = match state.filtered {
+            None => {
+                if measured >= Self::ENGAGE * self.target {
+                    state.filtered = Some(measured);
+                }
+                return;
+            }
+            Some(f) => f + (measured - f) * (dt / self.filter_time).min(1.0),
+        };
+        state.filtered = Some(filtered);
+        let head = out.depth + (self.target - filtered) * dt / self.response_time;
+        out.depth = head.clamp(self.target / Self::RANGE, self.target * Self::RANGE);
+        out.velocity = self.discharge / out.depth;
+    }
+
+    /// Depth of the water at the station [m] above `bed`: in each column of
+    /// width about three spacings in the window, the top of the particle
+    /// column that stands on the bed (climbing from the bed, a gap of more
+    /// than two spacings ends it, so spray does not count) plus half a
+    /// spacing; averaged over the columns (a dry column counts as zero).
+    /// Columns one spacing wide are too narrow: in a disordered particle
+    /// set they have vertical gaps, and the depth read 0.10 m for 0.17 m.
+    pub fn measure(&self, pos: &[Vec2], bed: Real, spacing: Real, scratch: &mut Vec<(u32, Real)>) -> Real {
+        let x0 = self.station_x - self.half_width;
+        let columns = ((2.0 * self.half_width / (3.0 * spacing)).round() as u32).max(1);
+        let width = 2.0 * self.half_width / columns as Real;
+        scratch.clear();
+        scratch.extend(pos.iter().filter_map(|x| {
+            let c = ((x.x - x0) / width).floor();
+            (c >= 0.0 && c < columns as Real).then_some((c as u32, x.y))
+        }));
+        scratch.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
+        let mut total = 0.0;
+        let mut k = 0;
+        for c in 0..columns {
+            let mut top: Option<Real> = None;
+            while k < scratch.len() && scratch[k].0 == c {
+                let y = scratch[k].1;
+                let reach = top.unwrap_or(bed);
+                if y - reach <= 2.0 * spacing {
+                    top = Some(y.max(reach));
+                }
+                k += 1;
+            }
+            total += top.map_or(0.0, |t| t + 0.5 * spacing - bed);
+        }
+        total / columns as Real
+    }
 }
 
 impl Outflow {
@@ -62,6 +164,7 @@ mod tests {
             depth: 0.1663,
             velocity: 0.406,
             weir: false,
+            tailgate: None,
         };
         let eos = LinearEos {
             rho0: 1000.0,
@@ -78,5 +181,66 @@ mod tests {
         let weir = Outflow { weir: true, ..out };
         assert!(weir.has_left(Vec2::new(1.98, 0.17)));
         assert!(!weir.has_left(Vec2::new(1.98, 0.16)));
+    }
+
+    fn gate() -> Tailgate {
+        Tailgate {
+            station_x: 1.67,
+            half_width: 0.05,
+            target: 0.16,
+            discharge: 0.064,
+            response_time: 5.0,
+            filter_time: 1.0,
+        }
+    }
+
+    #[test]
+    fn station_depth_ignores_spray_and_counts_dry_columns() {
+        let dx = 0.01;
+        let mut pos = Vec::new();
+        // Water 0.16 deep over the window 1.62..1.72 (particle centres at
+        // (j + 0.5) dx, rows shifted by half a spacing every other row,
+        // one particle in seven missing) and a drop 0.1 m above the surface.
+        for j in 0..16 {
+            for c in 0..10 {
+                if (7 * j + c) % 7 != 3 {
+                    let shift = if j % 2 == 0 { 0.25 } else { 0.75 };
+                    pos.push(Vec2::new(1.62 + (c as Real + shift) * dx, (j as Real + 0.5) * dx));
+                }
+            }
+        }
+        pos.push(Vec2::new(1.625, 0.26));
+        let depth = gate().measure(&pos, 0.0, dx, &mut Vec::new());
+        assert!((depth - 0.16).abs() < 1e-12, "{depth}");
+        // Only the first third wet: the dry columns count as zero.
+        pos.retain(|x| x.x < 1.62 + 0.1 / 3.0);
+        let depth = gate().measure(&pos, 0.0, dx, &mut Vec::new());
+        assert!((depth - 0.16 / 3.0).abs() < 1e-12, "{depth}");
+    }
+
+    #[test]
+    fn head_falls_when_the_station_is_too_deep_and_waits_for_water() {
+        let g = gate();
+        let mut out = Outflow {
+            section_x: 1.97,
+            width: 0.03,
+            bed: 0.0,
+            depth: 0.16,
+            velocity: 0.4,
+            weir: true,
+            tailgate: Some(g),
+        };
+        let mut state = TailgateState::default();
+        // A dry station: nothing moves.
+        g.update(&mut state, &mut out, 0.05, 1.0);
+        assert_eq!((state.filtered, out.depth), (None, 0.16));
+        // 5 % too deep for 1 s: the head falls by 0.05 * 0.16 * 1 / 5.
+        g.update(&mut state, &mut out, 0.168, 2.0);
+        g.update(&mut state, &mut out, 0.168, 3.0);
+        assert!((out.depth - (0.16 - 0.008 / 5.0)).abs() < 1e-12, "{}", out.depth);
+        assert!((out.velocity - 0.064 / out.depth).abs() < 1e-12);
+        // The head never leaves its range.
+        g.update(&mut state, &mut out, 1.0, 1000.0);
+        assert!((out.depth - 0.16 / Tailgate::RANGE).abs() < 1e-12);
     }
 }

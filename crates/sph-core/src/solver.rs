@@ -29,11 +29,12 @@ use crate::k_epsilon::{k_epsilon_rates, KEpsInput, KEpsRates};
 use crate::kernel::WendlandC2;
 use crate::math::{Mat2, Real, Vec2};
 use crate::neighbours::{CellGrid, NeighbourList};
-use crate::particles::{Kind, Particles, PermuteScratch};
+use crate::particles::{Kind, ParticleInit, Particles, PermuteScratch};
 use crate::pressure_smoothing::{blend, smoothed_pressure};
 use crate::rates::{compute_rates, PassInput, PassOutput, RateMaxima, RateTerms};
 use crate::renormalise::correction_matrices;
 use crate::scene::Scene;
+use crate::state::SolverState;
 use crate::turbulence::Turbulence;
 use crate::velocity_gradient::{velocity_gradients, GradientInput, VelocityGradient};
 use crate::vorticity::vorticity;
@@ -252,6 +253,11 @@ impl Simulation {
         self.nu_t_max
     }
 
+    /// Head of the outflow buffer [m] (moves only under a tailgate).
+    pub fn outflow_head(&self) -> Option<Real> {
+        self.open.outflow_head()
+    }
+
     /// Number of image particles (ghosts, periodic copies) of this epoch.
     pub fn n_images(&self) -> usize {
         self.images.len()
@@ -307,6 +313,80 @@ impl Simulation {
             self.step(dt)?;
             taken += 1;
         }
+    }
+
+    /// Start a new neighbour epoch now (sort, images, lists, rates). The
+    /// runner calls it at every output frame, so that a checkpoint taken
+    /// there holds everything the run carries on with ([`SolverState`]).
+    pub fn new_epoch(&mut self) -> Result<(), SphError> {
+        let started = Instant::now();
+        self.rebuild()?;
+        self.phases.neighbours += started.elapsed().as_secs_f64();
+        self.rates()
+    }
+
+    /// Snapshot of the state carried from epoch to epoch; bitwise faithful
+    /// when taken right after [`Self::new_epoch`].
+    pub fn state(&self) -> SolverState {
+        let p = &self.particles;
+        let n = p.n_real;
+        SolverState {
+            time: self.time,
+            stats: self.stats,
+            pos: p.pos[..n].iter().map(|x| [x.x, x.y]).collect(),
+            vel: p.vel[..n].iter().map(|x| [x.x, x.y]).collect(),
+            rho: p.rho[..n].to_vec(),
+            p: p.p[..n].to_vec(),
+            mass: p.mass[..n].to_vec(),
+            id: p.id[..n].to_vec(),
+            nu_t: p.nu_t[..n].to_vec(),
+            k: p.k[..n].to_vec(),
+            eps: p.eps[..n].to_vec(),
+            kind: p.kind[..n].to_vec(),
+            open: self.open.state(),
+        }
+    }
+
+    /// Set up `scene` and carry on from `state` (taken from a simulation of
+    /// the same scene right after [`Self::new_epoch`]).
+    pub fn resume(scene: Scene, state: &SolverState) -> Result<Self, SphError> {
+        let n = state.pos.len();
+        let lengths = [
+            state.vel.len(),
+            state.rho.len(),
+            state.p.len(),
+            state.mass.len(),
+            state.id.len(),
+            state.nu_t.len(),
+            state.k.len(),
+            state.eps.len(),
+            state.kind.len(),
+        ];
+        if lengths.iter().any(|&l| l != n) {
+            return Err(SphError::InvalidScene(
+                "resumed state: arrays of different lengths".into(),
+            ));
+        }
+        let mut sim = Self::new(scene)?;
+        let mut p = Particles::default();
+        for i in 0..n {
+            let init = ParticleInit {
+                pos: Vec2::new(state.pos[i][0], state.pos[i][1]),
+                vel: Vec2::new(state.vel[i][0], state.vel[i][1]),
+                rho: state.rho[i],
+                mass: state.mass[i],
+            };
+            p.push_real_kind(init, state.id[i], state.p[i], state.kind[i]);
+        }
+        p.nu_t.copy_from_slice(&state.nu_t);
+        p.k.copy_from_slice(&state.k);
+        p.eps.copy_from_slice(&state.eps);
+        sim.particles = p;
+        sim.open.restore(&state.open);
+        sim.time = state.time;
+        sim.new_epoch()?;
+        sim.stats = state.stats;
+        Ok(sim)
     }
 
     /// Take one step of size `dt` [s].
@@ -651,6 +731,7 @@ impl Simulation {
         self.images.clear();
         if !self.open.is_empty() {
             let (dx, h, eos, g) = (self.scene.spacing, self.scene.h, self.scene.eos, self.scene.gravity);
+            self.open.control_level(&self.particles, dx, self.time);
             self.open.exchange(&mut self.particles, dx, h, &eos, g);
         }
         let n = self.particles.n_real;

@@ -323,7 +323,25 @@ pub enum SceneSection {
         /// surface, like a tailgate at level yt.
         #[serde(default)]
         tailwater_weir: bool,
+        /// Level control: the buffer head is adjusted until the depth at a
+        /// station `tailgate_station` upstream of the outflow section is yt.
+        #[serde(default)]
+        tailgate: bool,
+        /// Distance of the tailgate's station upstream of the outflow section [m].
+        #[serde(default = "default_tailgate_station")]
+        tailgate_station: f64,
+        /// Integral time of the tailgate [s].
+        #[serde(default = "default_tailgate_response")]
+        tailgate_response: f64,
     },
+}
+
+fn default_tailgate_station() -> f64 {
+    0.3
+}
+
+fn default_tailgate_response() -> f64 {
+    5.0
 }
 
 fn default_bed() -> BedCondition {
@@ -552,6 +570,8 @@ fn check_case(case: &Case, file: &str) -> Result<(), CaseError> {
         tailwater_depth,
         tailwater_velocity,
         initial_jump_x,
+        tailgate_station,
+        tailgate_response,
         ..
     } = &case.scene
     {
@@ -589,6 +609,17 @@ fn check_case(case: &Case, file: &str) -> Result<(), CaseError> {
             if !(*xj >= 0.0 && *xj <= *length) {
                 return invalid("scene.initial_jump_x", *xj, "outside the channel");
             }
+        }
+        let reach = length - 2.0 * h - step_x.unwrap_or(0.0) - 2.0 * h;
+        if !(*tailgate_station > 2.0 * h && *tailgate_station < reach) {
+            return invalid(
+                "scene.tailgate_station",
+                *tailgate_station,
+                "the station must lie between the drop and the outflow buffer",
+            );
+        }
+        if !is_positive(*tailgate_response) {
+            return invalid("scene.tailgate_response", *tailgate_response, "must be positive");
         }
         let froude = inflow_velocity / (case.fluid.gravity[1].abs() * inflow_depth).sqrt();
         let mach = inflow_velocity.max(tailwater_velocity.unwrap_or(0.0)) / case.fluid.c0;

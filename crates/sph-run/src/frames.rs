@@ -42,10 +42,20 @@ pub const COLUMNS: [(&str, &str); 9] = [
 ];
 
 /// Streaming writer of `frames.parquet`.
+///
+/// Frames go, one row group each, into numbered part files in
+/// `DIR/.frames.parts/`; a checkpoint closes the current part (it is then a
+/// complete Parquet file) and opens the next, so a resumed run keeps every
+/// frame up to its checkpoint. [`FrameWriter::finish`] merges the parts,
+/// row group by row group, into `frames.parquet` (through a temporary name)
+/// and removes them: the result does not depend on where the run was
+/// checkpointed or stopped.
 pub struct FrameWriter {
-    writer: ArrowWriter<File>,
+    writer: Option<ArrowWriter<File>>,
     schema: Arc<Schema>,
-    tmp: PathBuf,
+    props: WriterProperties,
+    parts_dir: PathBuf,
+    parts: u32,
     path: PathBuf,
     order: Vec<u32>,
     vort: Vec<f64>,
@@ -53,9 +63,26 @@ pub struct FrameWriter {
     frames: usize,
 }
 
+/// Directory of the frame parts of a run writing `path`.
+pub fn parts_dir(path: &Path) -> PathBuf {
+    path.with_file_name(".frames.parts")
+}
+
+fn part_path(dir: &Path, k: u32) -> PathBuf {
+    dir.join(format!("part-{k:05}.parquet"))
+}
+
 impl FrameWriter {
-    /// Open `path` (through a temporary sibling) with key-value `metadata`.
-    pub fn create(path: &Path, metadata: Vec<(String, String)>, turbulence: TurbulenceColumns) -> Result<Self> {
+    /// Open `path` with key-value `metadata`, keeping the first `keep_parts`
+    /// complete parts of an earlier run (0: start afresh) and `frames` as
+    /// the count of frames they hold.
+    pub fn create(
+        path: &Path,
+        metadata: Vec<(String, String)>,
+        turbulence: TurbulenceColumns,
+        keep_parts: u32,
+        frames: usize,
+    ) -> Result<Self> {
         let extra = TURBULENCE_COLUMNS.iter().filter(|(n, _)| match *n {
             "nu_t" => turbulence.nu_t,
             _ => turbulence.k_eps,
@@ -73,11 +100,6 @@ impl FrameWriter {
             })
             .collect();
         let schema = Arc::new(Schema::new(fields));
-        let tmp = path.with_file_name(format!(
-            ".{}.partial",
-            path.file_name().map(|n| n.to_string_lossy()).unwrap_or_default()
-        ));
-        let file = File::create(&tmp).with_context(|| format!("{}: cannot create", tmp.display()))?;
         let mut kv: Vec<KeyValue> = metadata.into_iter().map(|(k, v)| KeyValue::new(k, v)).collect();
         let units: Vec<String> = all.iter().map(|(n, u)| format!("\"{n}\":\"{u}\"")).collect();
         kv.push(KeyValue::new("units".to_string(), format!("{{{}}}", units.join(","))));
@@ -85,17 +107,71 @@ impl FrameWriter {
             .set_compression(Compression::SNAPPY)
             .set_key_value_metadata(Some(kv))
             .build();
-        let writer = ArrowWriter::try_new(file, schema.clone(), Some(props))?;
-        Ok(Self {
-            writer,
+        let parts_dir = parts_dir(path);
+        if keep_parts == 0 && parts_dir.exists() {
+            std::fs::remove_dir_all(&parts_dir).with_context(|| format!("{}: cannot clear", parts_dir.display()))?;
+        }
+        std::fs::create_dir_all(&parts_dir).with_context(|| format!("{}: cannot create", parts_dir.display()))?;
+        // Parts past the checkpoint (and any half-written one) are dropped.
+        for entry in std::fs::read_dir(&parts_dir)? {
+            let entry = entry?;
+            let name = entry.file_name().to_string_lossy().into_owned();
+            let index = name
+                .strip_prefix("part-")
+                .and_then(|n| n.strip_suffix(".parquet"))
+                .and_then(|n| n.parse::<u32>().ok());
+            if index.is_none_or(|k| k >= keep_parts) {
+                std::fs::remove_file(entry.path())?;
+            }
+        }
+        for k in 0..keep_parts {
+            if !part_path(&parts_dir, k).exists() {
+                anyhow::bail!("{}: missing; cannot resume", part_path(&parts_dir, k).display());
+            }
+        }
+        let mut w = Self {
+            writer: None,
             schema,
-            tmp,
+            props,
+            parts_dir,
+            parts: keep_parts,
             path: path.to_path_buf(),
             order: Vec::new(),
             vort: Vec::new(),
             turbulence,
-            frames: 0,
-        })
+            frames,
+        };
+        w.open_part()?;
+        Ok(w)
+    }
+
+    fn open_part(&mut self) -> Result<()> {
+        let tmp = part_path(&self.parts_dir, self.parts).with_extension("partial");
+        let file = File::create(&tmp).with_context(|| format!("{}: cannot create", tmp.display()))?;
+        self.writer = Some(ArrowWriter::try_new(
+            file,
+            self.schema.clone(),
+            Some(self.props.clone()),
+        )?);
+        Ok(())
+    }
+
+    fn close_part(&mut self) -> Result<()> {
+        if let Some(w) = self.writer.take() {
+            w.close()?;
+            let tmp = part_path(&self.parts_dir, self.parts).with_extension("partial");
+            std::fs::rename(&tmp, part_path(&self.parts_dir, self.parts))?;
+            self.parts += 1;
+        }
+        Ok(())
+    }
+
+    /// Close the current part and open the next; returns the number of
+    /// complete parts (for the checkpoint).
+    pub fn checkpoint(&mut self) -> Result<u32> {
+        self.close_part()?;
+        self.open_part()?;
+        Ok(self.parts)
     }
 
     /// Append the fluid particles of `sim` (buffer particles left out) as one frame.
@@ -135,7 +211,9 @@ impl FrameWriter {
             columns.push(col(&|i| p.nu_t[i]));
         }
         let batch = RecordBatch::try_new(self.schema.clone(), columns)?;
-        self.writer.write(&batch)?;
+        let w = self.writer.as_mut().expect("an open part");
+        w.write(&batch)?;
+        w.flush()?;
         self.frames += 1;
         Ok(())
     }
@@ -145,11 +223,50 @@ impl FrameWriter {
         self.frames
     }
 
-    /// Close the file and move it to its final name.
-    pub fn finish(self) -> Result<PathBuf> {
-        self.writer.close()?;
-        std::fs::rename(&self.tmp, &self.path)
+    /// Merge the complete parts into `frames.parquet` (atomically), keeping
+    /// the parts (an interrupted run that will be resumed).
+    pub fn snapshot(&mut self) -> Result<PathBuf> {
+        self.checkpoint()?;
+        self.merge()
+    }
+
+    /// Close the last part, merge all parts into `frames.parquet` and
+    /// remove them.
+    pub fn finish(mut self) -> Result<PathBuf> {
+        self.close_part()?;
+        let path = self.merge()?;
+        std::fs::remove_dir_all(&self.parts_dir)
+            .with_context(|| format!("{}: cannot remove", self.parts_dir.display()))?;
+        Ok(path)
+    }
+
+    fn merge(&self) -> Result<PathBuf> {
+        use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+        let tmp = self.path.with_file_name(format!(
+            ".{}.partial",
+            self.path.file_name().map(|n| n.to_string_lossy()).unwrap_or_default()
+        ));
+        let file = File::create(&tmp).with_context(|| format!("{}: cannot create", tmp.display()))?;
+        let mut out = ArrowWriter::try_new(file, self.schema.clone(), Some(self.props.clone()))?;
+        for k in 0..self.parts {
+            let part = part_path(&self.parts_dir, k);
+            let open = || File::open(&part).with_context(|| format!("{}: cannot open", part.display()));
+            let groups = ParquetRecordBatchReaderBuilder::try_new(open()?)?
+                .metadata()
+                .num_row_groups();
+            for g in 0..groups {
+                let builder = ParquetRecordBatchReaderBuilder::try_new(open()?)?;
+                let rows = builder.metadata().row_group(g).num_rows().max(1) as usize;
+                for batch in builder.with_row_groups(vec![g]).with_batch_size(rows).build()? {
+                    let batch = RecordBatch::try_new(self.schema.clone(), batch?.columns().to_vec())?;
+                    out.write(&batch)?;
+                }
+                out.flush()?;
+            }
+        }
+        out.close()?;
+        std::fs::rename(&tmp, &self.path)
             .with_context(|| format!("{}: cannot move into place", self.path.display()))?;
-        Ok(self.path)
+        Ok(self.path.clone())
     }
 }

@@ -7,14 +7,14 @@
 //! ```no_run
 //! use sph_run::{load_case, run_case, RunOptions};
 //! let case = load_case("cases/validation/hydrostatic.toml".as_ref(), &[]).unwrap();
-//! let opts = RunOptions { out: "runs/hydrostatic".into(), threads: 0, vtk: false, progress: true,
-//!                         case_text: String::new() };
+//! let opts = RunOptions { progress: true, ..RunOptions::new("runs/hydrostatic") };
 //! run_case(&case, &opts).unwrap();
 //! ```
 
 pub mod atomic;
 pub mod case;
 pub mod channel_metrics;
+pub mod checkpoint;
 pub mod frames;
 pub mod frames_reader;
 pub mod run_info;

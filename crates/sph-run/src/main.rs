@@ -2,6 +2,9 @@
 
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::Duration;
 
 use clap::Parser;
 use sph_run::{load_case, run_case, RunOptions, RunOutcome};
@@ -27,6 +30,12 @@ struct Args {
     /// No progress output.
     #[arg(long, short)]
     quiet: bool,
+    /// Carry on from DIR/checkpoint.bin (start at t = 0 if there is none).
+    #[arg(long)]
+    resume: bool,
+    /// Wall-clock minutes between checkpoints (0: only on Ctrl-C/SIGTERM).
+    #[arg(long, default_value_t = 5.0, value_name = "MINUTES")]
+    checkpoint_every: f64,
     /// Print the wall time of each phase of the step loop at the end
     /// (always recorded in run.json as `phases`).
     #[arg(long)]
@@ -43,16 +52,35 @@ fn main() -> ExitCode {
         }
     };
     let case_text = toml::to_string(&case).unwrap_or_default();
+    if !(args.checkpoint_every >= 0.0 && args.checkpoint_every.is_finite()) {
+        eprintln!(
+            "error: --checkpoint-every {}: must be a non-negative number of minutes",
+            args.checkpoint_every
+        );
+        return ExitCode::from(2);
+    }
+    // Ctrl-C or SIGTERM: finish the frame, write a checkpoint, stop.
+    let interrupt = Arc::new(AtomicBool::new(false));
+    {
+        let flag = interrupt.clone();
+        if let Err(e) = ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst)) {
+            eprintln!("warning: no signal handler ({e}); Ctrl-C will not checkpoint");
+        }
+    }
     let opts = RunOptions {
         out: args.out.clone(),
         threads: args.threads,
         vtk: args.vtk,
         progress: !args.quiet,
         case_text,
+        resume: args.resume,
+        checkpoint_every: (args.checkpoint_every > 0.0).then(|| Duration::from_secs_f64(60.0 * args.checkpoint_every)),
+        interrupt: Some(interrupt),
     };
     let outcome = run_case(&case, &opts);
     if args.profile {
-        if let Ok(RunOutcome::Finished(info) | RunOutcome::Stopped(info, _)) = &outcome {
+        if let Ok(RunOutcome::Finished(info) | RunOutcome::Stopped(info, _) | RunOutcome::Interrupted(info)) = &outcome
+        {
             print_profile(info);
         }
     }
@@ -76,6 +104,15 @@ fn main() -> ExitCode {
                 args.out.display()
             );
             ExitCode::from(3)
+        }
+        Ok(RunOutcome::Interrupted(info)) => {
+            eprintln!(
+                "{}: interrupted at t = {:.3} s; checkpoint in {}; carry on with --resume",
+                info.case,
+                info.sim_time,
+                args.out.display()
+            );
+            ExitCode::from(130)
         }
         Err(e) => {
             eprintln!("error: {e:#}");

@@ -59,6 +59,9 @@ pub struct RunInfo {
     pub particle_steps_per_s: f64,
     /// Last checkpoint written (none yet: resume arrives with the robustness work).
     pub checkpoint: Option<String>,
+    /// Head of the outflow buffer at each frame, (t [s], head [m]); it
+    /// moves only under a tailgate (`scene.tailgate`).
+    pub outflow_head: Vec<(f64, f64)>,
     /// Crate version.
     pub version: String,
     /// Git revision of the build.

@@ -4,6 +4,8 @@
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result};
@@ -11,6 +13,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use sph_core::{Simulation, SphError};
 
 use crate::case::{Case, TurbulenceModel};
+use crate::checkpoint::{digest, RunCheckpoint};
 use crate::frames::{FrameWriter, TurbulenceColumns};
 use crate::run_info::RunInfo;
 use crate::scenes::build_scene;
@@ -29,6 +32,29 @@ pub struct RunOptions {
     pub progress: bool,
     /// The case text as run, for the Parquet metadata.
     pub case_text: String,
+    /// Carry on from `out/checkpoint.bin` if there is one.
+    pub resume: bool,
+    /// Wall time between checkpoints (None: none, except on a signal).
+    pub checkpoint_every: Option<Duration>,
+    /// Set (by a signal handler) to stop at the next frame with a checkpoint.
+    pub interrupt: Option<Arc<AtomicBool>>,
+}
+
+impl RunOptions {
+    /// Options with defaults: all cores, no VTK, no progress, no resume,
+    /// a checkpoint every five minutes.
+    pub fn new(out: impl Into<PathBuf>) -> Self {
+        Self {
+            out: out.into(),
+            threads: 0,
+            vtk: false,
+            progress: false,
+            case_text: String::new(),
+            resume: false,
+            checkpoint_every: Some(Duration::from_secs(300)),
+            interrupt: None,
+        }
+    }
 }
 
 /// How a run ended.
@@ -38,6 +64,9 @@ pub enum RunOutcome {
     Finished(RunInfo),
     /// The solver stopped with a diagnosis; files are closed and readable.
     Stopped(RunInfo, SphError),
+    /// Stopped by a signal after writing a checkpoint (`--resume` carries on);
+    /// frames.parquet holds the frames so far.
+    Interrupted(RunInfo),
 }
 
 /// Git revision baked in at build time.
@@ -54,7 +83,31 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
     std::fs::create_dir_all(&opts.out).with_context(|| format!("{}: cannot create", opts.out.display()))?;
     let built = build_scene(case);
     let geometry = built.geometry.clone();
-    let mut sim = Simulation::new(built.scene).map_err(|e| anyhow::anyhow!("{}: {e}", case.name))?;
+    let case_digest = digest(opts.case_text.as_bytes());
+    let resumed = if opts.resume {
+        RunCheckpoint::load(&opts.out)?
+    } else {
+        None
+    };
+    if let Some(c) = &resumed {
+        if c.case_digest != case_digest {
+            anyhow::bail!(
+                "{}: the case differs from the one checkpointed there; run without --resume to start again",
+                opts.out.join(crate::checkpoint::FILE).display()
+            );
+        }
+    } else if opts.resume && opts.progress {
+        eprintln!(
+            "{}: no checkpoint in {}; starting at t = 0",
+            case.name,
+            opts.out.display()
+        );
+    }
+    let mut sim = match &resumed {
+        Some(c) => Simulation::resume(built.scene, &c.solver),
+        None => Simulation::new(built.scene),
+    }
+    .map_err(|e| anyhow::anyhow!("{}: {e}", case.name))?;
     let metadata = vec![
         ("case".to_string(), opts.case_text.clone()),
         ("case_name".to_string(), case.name.clone()),
@@ -66,34 +119,53 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
         nu_t: case.turbulence.model != TurbulenceModel::None,
         k_eps: case.turbulence.model == TurbulenceModel::KEpsilon,
     };
-    let mut frames = FrameWriter::create(&opts.out.join("frames.parquet"), metadata, turbulence)?;
+    let (first_frame, keep_parts) = resumed.as_ref().map_or((0, 0), |c| (c.frame as usize + 1, c.parts));
+    let mut frames = FrameWriter::create(
+        &opts.out.join("frames.parquet"),
+        metadata,
+        turbulence,
+        keep_parts,
+        first_frame,
+    )?;
     let mut vtk = if opts.vtk {
-        Some(VtkSeries::new(&opts.out)?)
+        Some(VtkSeries::new(
+            &opts.out,
+            first_frame,
+            case.output.interval,
+            case.time.end,
+        )?)
     } else {
         None
     };
     let setup_s = setup_start.elapsed().as_secs_f64();
 
     let n_frames = (case.time.end / case.output.interval + 1e-9).floor() as usize;
-    let progress = Progress::new(opts.progress, case.time.end, &case.name);
-    let mut loop_time = Duration::ZERO;
-    let mut output_time = Duration::ZERO;
-    let mut particle_sum = 0.0;
-    let mut image_sum = 0.0;
-    let mut particle_steps = 0.0;
+    let progress = Progress::new(opts.progress, sim.time(), case.time.end, &case.name);
+    let mut loop_time = Duration::from_secs_f64(resumed.as_ref().map_or(0.0, |c| c.loop_s));
+    let mut output_time = Duration::from_secs_f64(resumed.as_ref().map_or(0.0, |c| c.output_s));
+    let [mut particle_sum, mut image_sum, mut particle_steps] = resumed.as_ref().map_or([0.0; 3], |c| c.sums);
+    let mut outflow_head = resumed.as_ref().map_or_else(Vec::new, |c| c.outflow_head.clone());
     let mut stop: Option<SphError> = None;
-    for k in 0..=n_frames {
-        if k > 0 {
+    let mut interrupted = false;
+    let mut last_checkpoint = Instant::now();
+    let mut checkpoint_written = resumed.is_some();
+    for k in first_frame..=n_frames {
+        let start = Instant::now();
+        let result = if k > 0 {
             let target = (k as f64 * case.output.interval).min(case.time.end);
-            let start = Instant::now();
-            let result = sim.advance_to(target);
-            loop_time += start.elapsed();
-            match result {
-                Ok(steps) => particle_steps += steps as f64 * sim.n_fluid() as f64,
-                Err(e) => {
-                    stop = Some(e);
-                    break;
-                }
+            sim.advance_to(target)
+        } else {
+            Ok(0)
+        };
+        // Every frame starts a neighbour epoch: a checkpoint taken here
+        // holds all the state the run carries on with.
+        let result = result.and_then(|steps| sim.new_epoch().map(|_| steps));
+        loop_time += start.elapsed();
+        match result {
+            Ok(steps) => particle_steps += steps as f64 * sim.n_fluid() as f64,
+            Err(e) => {
+                stop = Some(e);
+                break;
             }
         }
         let start = Instant::now();
@@ -101,15 +173,49 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
         if let Some(v) = vtk.as_mut() {
             v.write_frame(&sim)?;
         }
-        output_time += start.elapsed();
+        if let Some(head) = sim.outflow_head() {
+            outflow_head.push((sim.time(), head));
+        }
         particle_sum += sim.n_fluid() as f64;
         image_sum += sim.n_images() as f64;
+        interrupted = opts.interrupt.as_ref().is_some_and(|f| f.load(Ordering::SeqCst));
+        let due = opts.checkpoint_every.is_some_and(|d| last_checkpoint.elapsed() >= d);
+        if k < n_frames && (interrupted || due) {
+            let parts = frames.checkpoint()?;
+            output_time += start.elapsed();
+            RunCheckpoint {
+                case_digest,
+                frame: k as u64,
+                parts,
+                loop_s: loop_time.as_secs_f64(),
+                output_s: output_time.as_secs_f64(),
+                sums: [particle_sum, image_sum, particle_steps],
+                outflow_head: outflow_head.clone(),
+                solver: sim.state(),
+            }
+            .save(&opts.out)?;
+            checkpoint_written = true;
+            last_checkpoint = Instant::now();
+            if interrupted {
+                break;
+            }
+        } else {
+            output_time += start.elapsed();
+        }
         progress.update(&sim, loop_time);
     }
     progress.finish();
     let n_written = frames.frames();
     let out_start = Instant::now();
-    frames.finish()?;
+    if interrupted {
+        frames.snapshot()?;
+    } else {
+        frames.finish()?;
+        if checkpoint_written {
+            let _ = std::fs::remove_file(opts.out.join(crate::checkpoint::FILE));
+            checkpoint_written = false;
+        }
+    }
     if let Some(v) = vtk {
         v.finish(&opts.out)?;
     }
@@ -151,17 +257,22 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
         removed: stats.removed,
         frames: n_written,
         finished: match &stop {
+            None if interrupted => {
+                serde_json::Value::String(format!("interrupted at t = {} s; carry on with --resume", sim.time()))
+            }
             None => serde_json::Value::Bool(true),
             Some(e) => serde_json::Value::String(e.to_string()),
         },
         particle_steps_per_s: particle_steps / loop_time.as_secs_f64().max(1e-9),
-        checkpoint: None,
+        checkpoint: checkpoint_written.then(|| crate::checkpoint::FILE.to_string()),
+        outflow_head,
         version: env!("CARGO_PKG_VERSION").to_string(),
         git_revision: GIT_REVISION.to_string(),
         geometry,
     };
     write_run_info(&opts.out, &info)?;
     Ok(match stop {
+        None if interrupted => RunOutcome::Interrupted(info),
         None => RunOutcome::Finished(info),
         Some(e) => RunOutcome::Stopped(info, e),
     })
@@ -176,6 +287,7 @@ fn write_run_info(dir: &Path, info: &RunInfo) -> Result<()> {
 struct Progress {
     bar: Option<ProgressBar>,
     log: bool,
+    start_time: f64,
     end: f64,
     started: Instant,
     last_log: std::cell::Cell<Instant>,
@@ -183,7 +295,7 @@ struct Progress {
 }
 
 impl Progress {
-    fn new(enabled: bool, end: f64, name: &str) -> Self {
+    fn new(enabled: bool, start_time: f64, end: f64, name: &str) -> Self {
         let tty = std::io::stderr().is_terminal();
         let bar = (enabled && tty).then(|| {
             let bar = ProgressBar::new(1000);
@@ -198,6 +310,7 @@ impl Progress {
         Self {
             bar,
             log: enabled && !tty,
+            start_time,
             end,
             started: Instant::now(),
             last_log: std::cell::Cell::new(Instant::now()),
@@ -221,7 +334,8 @@ impl Progress {
         } else if self.log && self.last_log.get().elapsed() >= Duration::from_secs(10) {
             self.last_log.set(Instant::now());
             let elapsed = self.started.elapsed().as_secs_f64();
-            let eta = elapsed * (self.end - sim.time()) / sim.time().max(1e-12);
+            let done = (sim.time() - self.start_time).max(1e-12);
+            let eta = elapsed * (self.end - sim.time()) / done;
             eprintln!("{}: {msg}, ETA {:.0} s", self.name, eta);
         }
     }

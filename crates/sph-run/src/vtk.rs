@@ -15,13 +15,17 @@ pub struct VtkSeries {
 }
 
 impl VtkSeries {
-    /// Frames go to `dir/vtk/`.
-    pub fn new(dir: &Path) -> Result<Self> {
+    /// Frames go to `dir/vtk/`; a resumed run starts at frame `first`
+    /// (frames before it, at `interval` up to `end`, are already there).
+    pub fn new(dir: &Path, first: usize, interval: f64, end: f64) -> Result<Self> {
         let dir = dir.join("vtk");
         std::fs::create_dir_all(&dir).with_context(|| format!("{}: cannot create", dir.display()))?;
+        let entries = (0..first)
+            .map(|k| ((k as f64 * interval).min(end), frame_name(k)))
+            .collect();
         Ok(Self {
             dir,
-            entries: Vec::new(),
+            entries,
             vort: Vec::new(),
         })
     }
@@ -71,7 +75,7 @@ impl VtkSeries {
         scalar("vort", &mut self.vort.iter().map(|v| v.to_string()));
         scalar("id", &mut p.id[..n].iter().map(|v| v.to_string()));
         s.push_str("</PointData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n");
-        let name = format!("frame_{:05}.vtu", self.entries.len());
+        let name = frame_name(self.entries.len());
         crate::atomic::write(&self.dir.join(&name), s.as_bytes())?;
         self.entries.push((sim.time(), name));
         Ok(())
@@ -90,4 +94,8 @@ impl VtkSeries {
         s.push_str("</Collection>\n</VTKFile>\n");
         crate::atomic::write(&dir.join("frames.pvd"), s.as_bytes())
     }
+}
+
+fn frame_name(k: usize) -> String {
+    format!("frame_{k:05}.vtu")
 }

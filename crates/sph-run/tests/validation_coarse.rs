@@ -21,16 +21,11 @@ fn case(name: &str, set: &[&str]) -> Case {
 
 /// Run and score; returns (metric, error) pairs and the run's record.
 fn run_and_score(c: &Case, dir: &Path) -> (Vec<(String, f64)>, sph_run::RunInfo) {
-    let opts = RunOptions {
-        out: dir.to_path_buf(),
-        threads: 0,
-        vtk: false,
-        progress: false,
-        case_text: String::new(),
-    };
+    let opts = RunOptions::new(dir.to_path_buf());
     let info = match run_case(c, &opts).unwrap() {
         RunOutcome::Finished(info) => info,
         RunOutcome::Stopped(_, e) => panic!("{}: stopped: {e}", c.name),
+        RunOutcome::Interrupted(_) => unreachable!("no interrupt flag"),
     };
     let frames = read_frames(&dir.join("frames.parquet")).unwrap();
     let scores = score_run(c, &frames, &root().join("data")).unwrap();

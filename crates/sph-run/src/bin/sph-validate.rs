@@ -57,15 +57,15 @@ fn main() -> Result<()> {
             let case = load_case(path, &set)?;
             let out = args.runs.join(&case.name).join(format!("dx{dx}"));
             let opts = RunOptions {
-                out: out.clone(),
                 threads: args.threads,
-                vtk: false,
                 progress: true,
                 case_text: toml::to_string(&case)?,
+                ..RunOptions::new(out.clone())
             };
             let info = match run_case(&case, &opts)? {
                 RunOutcome::Finished(info) => info,
                 RunOutcome::Stopped(_, e) => anyhow::bail!("{}: dx = {dx}: stopped: {e}", case.name),
+                RunOutcome::Interrupted(_) => anyhow::bail!("{}: dx = {dx}: interrupted", case.name),
             };
             let frames = read_frames(&out.join("frames.parquet"))?;
             let scores = score_run(&case, &frames, &args.data).with_context(|| format!("{}: scoring", case.name))?;

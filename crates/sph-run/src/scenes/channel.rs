@@ -16,7 +16,7 @@
 //! regions are lattices with `round(depth / Sigma)` rows spaced to fill the
 //! depth exactly and columns spaced so every particle has the area Sigma^2.
 
-use sph_core::{Inflow, LinearEos, Outflow, ParticleInit, Scene, Slip, Vec2, Wall};
+use sph_core::{Inflow, LinearEos, Outflow, ParticleInit, Scene, Slip, Tailgate, Vec2, Wall};
 
 /// The channel as the analysis needs it (written to `run.json` and the frames).
 #[derive(Debug, Clone, Copy, serde::Serialize, PartialEq)]
@@ -82,6 +82,9 @@ pub struct ChannelSpec {
     pub initially_dry: bool,
     /// Outflow buffer holds the tailwater level like a tailgate.
     pub weir: bool,
+    /// Level control: station distance upstream of the outflow section [m]
+    /// and integral time [s].
+    pub tailgate: Option<(f64, f64)>,
 }
 
 /// Build the channel into `scene`.
@@ -102,6 +105,14 @@ pub fn build(scene: &mut Scene, spec: &ChannelSpec) -> ChannelGeometry {
         depth: spec.yt,
         velocity: spec.vt,
         weir: spec.weir,
+        tailgate: spec.tailgate.map(|(station, response)| Tailgate {
+            station_x: spec.length - 2.0 * h - station,
+            half_width: 0.05,
+            target: spec.yt,
+            discharge: spec.vt * spec.yt,
+            response_time: response,
+            filter_time: 1.0,
+        }),
     };
     let margin = inflow.width(dx, h) + 3.0 * h;
     let mut points = vec![Vec2::new(-margin, upper)];

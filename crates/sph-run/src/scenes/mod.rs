@@ -108,6 +108,9 @@ pub fn build_scene(case: &Case) -> BuiltScene {
             bed,
             initially_dry,
             tailwater_weir,
+            tailgate,
+            tailgate_station,
+            tailgate_response,
         } => {
             let step_x = step_x.filter(|_| *step_height > 0.0);
             let spec = ChannelSpec {
@@ -122,6 +125,7 @@ pub fn build_scene(case: &Case) -> BuiltScene {
                 initial_jump_x: initial_jump_x.or(step_x).unwrap_or(0.5 * length),
                 initially_dry: *initially_dry,
                 weir: *tailwater_weir,
+                tailgate: tailgate.then_some((*tailgate_station, *tailgate_response)),
                 slip: match bed {
                     BedCondition::NoSlip => Slip::NoSlip,
                     BedCondition::FreeSlip => Slip::FreeSlip,

@@ -1,0 +1,340 @@
+//! `DIR/checkpoint.bin`: everything a run needs to carry on from its last
+//! checkpoint and end with the same bytes as a run never stopped.
+//!
+//! Format: the magic `SPHCKPT1`, then little-endian fields (vectors with a
+//! u64 length first), then an FNV-1a 64 checksum of all bytes before it, so
+//! a truncated or damaged file is refused, never half read. Written
+//! atomically (temporary name, then rename).
+
+use std::path::Path;
+
+use anyhow::{bail, Context, Result};
+use sph_core::{Kind, OpenState, SolverState, StepStats};
+
+const MAGIC: &[u8; 8] = b"SPHCKPT1";
+
+/// File name of the checkpoint inside a run directory.
+pub const FILE: &str = "checkpoint.bin";
+
+/// A run's checkpoint: the runner's counters and the solver state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunCheckpoint {
+    /// Digest of the case text (a resumed run must run the same case).
+    pub case_digest: u64,
+    /// Index of the last frame written.
+    pub frame: u64,
+    /// Complete frame parts on disk.
+    pub parts: u32,
+    /// Wall time of the step loop so far [s].
+    pub loop_s: f64,
+    /// Wall time of output so far [s].
+    pub output_s: f64,
+    /// Sums over the frames written: fluid particles, images, particle-steps.
+    pub sums: [f64; 3],
+    /// Outflow head per frame (t, head).
+    pub outflow_head: Vec<(f64, f64)>,
+    /// The solver.
+    pub solver: SolverState,
+}
+
+/// FNV-1a 64 of `bytes`.
+pub fn digest(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
+        (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3)
+    })
+}
+
+#[derive(Default)]
+struct Out(Vec<u8>);
+
+impl Out {
+    fn u64(&mut self, v: u64) {
+        self.0.extend_from_slice(&v.to_le_bytes());
+    }
+    fn f64(&mut self, v: f64) {
+        self.0.extend_from_slice(&v.to_le_bytes());
+    }
+    fn f64s(&mut self, v: &[f64]) {
+        self.u64(v.len() as u64);
+        v.iter().for_each(|&x| self.f64(x));
+    }
+    fn opt(&mut self, v: Option<f64>) {
+        self.u64(v.is_some() as u64);
+        self.f64(v.unwrap_or(0.0));
+    }
+}
+
+struct In<'a> {
+    bytes: &'a [u8],
+    at: usize,
+}
+
+impl In<'_> {
+    fn take(&mut self, n: usize) -> Result<&[u8]> {
+        let end = self.at.checked_add(n).filter(|&e| e <= self.bytes.len());
+        let Some(end) = end else { bail!("truncated") };
+        let s = &self.bytes[self.at..end];
+        self.at = end;
+        Ok(s)
+    }
+    fn u64(&mut self) -> Result<u64> {
+        Ok(u64::from_le_bytes(self.take(8)?.try_into()?))
+    }
+    fn f64(&mut self) -> Result<f64> {
+        Ok(f64::from_le_bytes(self.take(8)?.try_into()?))
+    }
+    fn len(&mut self) -> Result<usize> {
+        let n = self.u64()? as usize;
+        if n > self.bytes.len() {
+            bail!("corrupt length {n}");
+        }
+        Ok(n)
+    }
+    fn f64s(&mut self) -> Result<Vec<f64>> {
+        let n = self.len()?;
+        (0..n).map(|_| self.f64()).collect()
+    }
+    fn opt(&mut self) -> Result<Option<f64>> {
+        let some = self.u64()? != 0;
+        let v = self.f64()?;
+        Ok(some.then_some(v))
+    }
+}
+
+fn pairs(v: &[[f64; 2]]) -> Vec<f64> {
+    v.iter().flatten().copied().collect()
+}
+
+fn unpairs(v: Vec<f64>) -> Result<Vec<[f64; 2]>> {
+    if v.len() % 2 != 0 {
+        bail!("odd vector length");
+    }
+    Ok(v.chunks(2).map(|c| [c[0], c[1]]).collect())
+}
+
+impl RunCheckpoint {
+    /// Serialise.
+    pub fn encode(&self) -> Vec<u8> {
+        let mut o = Out::default();
+        o.0.extend_from_slice(MAGIC);
+        o.u64(self.case_digest);
+        o.u64(self.frame);
+        o.u64(self.parts as u64);
+        o.f64(self.loop_s);
+        o.f64(self.output_s);
+        self.sums.iter().for_each(|&x| o.f64(x));
+        o.f64s(&self.outflow_head.iter().flat_map(|&(a, b)| [a, b]).collect::<Vec<_>>());
+        let s = &self.solver;
+        o.f64(s.time);
+        let st = &s.stats;
+        for v in [
+            st.steps,
+            st.rebuilds,
+            st.wall_pushes,
+            st.wall_contacts,
+            st.spray_resets,
+            st.created,
+            st.removed,
+        ] {
+            o.u64(v);
+        }
+        o.f64(st.dt_min);
+        o.f64(st.dt_max);
+        o.f64s(&pairs(&s.pos));
+        o.f64s(&pairs(&s.vel));
+        for v in [&s.rho, &s.p, &s.mass, &s.nu_t, &s.k, &s.eps] {
+            o.f64s(v);
+        }
+        o.u64(s.id.len() as u64);
+        s.id.iter().for_each(|&i| o.u64(i as u64));
+        o.u64(s.kind.len() as u64);
+        o.0.extend(s.kind.iter().map(|k| k.code()));
+        let op = &s.open;
+        o.f64(op.last_column_x);
+        o.u64(op.next_id as u64);
+        o.u64(op.created);
+        o.u64(op.removed);
+        o.opt(op.outflow_head.map(|h| h.0));
+        o.opt(op.outflow_head.map(|h| h.1));
+        o.opt(op.tailgate.0);
+        o.f64(op.tailgate.1);
+        let sum = digest(&o.0);
+        o.u64(sum);
+        o.0
+    }
+
+    /// Parse (None for the reason it is not a valid checkpoint).
+    pub fn decode(bytes: &[u8]) -> Result<Self> {
+        if bytes.len() < MAGIC.len() + 8 || &bytes[..8] != MAGIC {
+            bail!("not a checkpoint (bad magic)");
+        }
+        let (body, tail) = bytes.split_at(bytes.len() - 8);
+        if digest(body) != u64::from_le_bytes(tail.try_into()?) {
+            bail!("checksum mismatch (truncated or damaged)");
+        }
+        let mut i = In { bytes: body, at: 8 };
+        let case_digest = i.u64()?;
+        let frame = i.u64()?;
+        let parts = i.u64()? as u32;
+        let loop_s = i.f64()?;
+        let output_s = i.f64()?;
+        let sums = [i.f64()?, i.f64()?, i.f64()?];
+        let heads = i.f64s()?;
+        let outflow_head = heads.chunks(2).map(|c| (c[0], c[1])).collect();
+        let time = i.f64()?;
+        let mut u = [0u64; 7];
+        for v in &mut u {
+            *v = i.u64()?;
+        }
+        let stats = StepStats {
+            steps: u[0],
+            rebuilds: u[1],
+            wall_pushes: u[2],
+            wall_contacts: u[3],
+            spray_resets: u[4],
+            created: u[5],
+            removed: u[6],
+            dt_min: i.f64()?,
+            dt_max: i.f64()?,
+        };
+        let pos = unpairs(i.f64s()?)?;
+        let vel = unpairs(i.f64s()?)?;
+        let (rho, p, mass, nu_t, k, eps) = (i.f64s()?, i.f64s()?, i.f64s()?, i.f64s()?, i.f64s()?, i.f64s()?);
+        let n_id = i.len()?;
+        let id = (0..n_id)
+            .map(|_| i.u64().map(|v| v as u32))
+            .collect::<Result<Vec<_>>>()?;
+        let n_kind = i.len()?;
+        let kind = i
+            .take(n_kind)?
+            .iter()
+            .map(|&c| Kind::from_code(c).context("bad particle kind"))
+            .collect::<Result<Vec<_>>>()?;
+        let last_column_x = i.f64()?;
+        let next_id = i.u64()? as u32;
+        let (created, removed) = (i.u64()?, i.u64()?);
+        let head = i.opt()?;
+        let head_velocity = i.opt()?;
+        let filtered = i.opt()?;
+        let last_time = i.f64()?;
+        if i.at != body.len() {
+            bail!("trailing bytes");
+        }
+        Ok(Self {
+            case_digest,
+            frame,
+            parts,
+            loop_s,
+            output_s,
+            sums,
+            outflow_head,
+            solver: SolverState {
+                time,
+                stats,
+                pos,
+                vel,
+                rho,
+                p,
+                mass,
+                id,
+                nu_t,
+                k,
+                eps,
+                kind,
+                open: OpenState {
+                    last_column_x,
+                    next_id,
+                    created,
+                    removed,
+                    outflow_head: head.zip(head_velocity),
+                    tailgate: (filtered, last_time),
+                },
+            },
+        })
+    }
+
+    /// Write to `dir/checkpoint.bin` atomically.
+    pub fn save(&self, dir: &Path) -> Result<()> {
+        crate::atomic::write(&dir.join(FILE), &self.encode())
+    }
+
+    /// Read `dir/checkpoint.bin` (Ok(None) if there is none).
+    pub fn load(dir: &Path) -> Result<Option<Self>> {
+        let path = dir.join(FILE);
+        let bytes = match std::fs::read(&path) {
+            Ok(b) => b,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+            Err(e) => return Err(e).with_context(|| format!("{}: cannot read", path.display())),
+        };
+        Self::decode(&bytes)
+            .map(Some)
+            .with_context(|| format!("{}: cannot resume", path.display()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample() -> RunCheckpoint {
+        RunCheckpoint {
+            case_digest: 42,
+            frame: 7,
+            parts: 2,
+            loop_s: 1.5,
+            output_s: 0.25,
+            sums: [1.0, 2.0, 3.0],
+            outflow_head: vec![(0.0, 0.16), (0.1, 0.161)],
+            solver: SolverState {
+                time: 0.7,
+                stats: StepStats {
+                    steps: 10,
+                    dt_min: 1e-4,
+                    dt_max: 2e-4,
+                    rebuilds: 3,
+                    wall_pushes: 0,
+                    wall_contacts: 1,
+                    spray_resets: 2,
+                    created: 5,
+                    removed: 4,
+                },
+                pos: vec![[0.1, 0.2], [0.3, f64::MIN_POSITIVE]],
+                vel: vec![[1.0, -1.0], [0.0, 1e-300]],
+                rho: vec![1000.0, 1000.5],
+                p: vec![0.0, 450.0],
+                mass: vec![0.1, 0.1],
+                id: vec![3, u32::MAX],
+                nu_t: vec![0.0, 1e-5],
+                k: vec![0.0, 0.0],
+                eps: vec![0.0, 0.0],
+                kind: vec![Kind::Fluid, Kind::Outflow],
+                open: OpenState {
+                    last_column_x: -0.01,
+                    next_id: 9,
+                    created: 5,
+                    removed: 4,
+                    outflow_head: Some((0.16, 0.4)),
+                    tailgate: (Some(0.159), 0.6),
+                },
+            },
+        }
+    }
+
+    #[test]
+    fn round_trip_is_exact() {
+        let c = sample();
+        assert_eq!(RunCheckpoint::decode(&c.encode()).unwrap(), c);
+    }
+
+    #[test]
+    fn truncated_or_damaged_files_are_refused() {
+        let bytes = sample().encode();
+        for cut in [0, 5, 8, bytes.len() / 2, bytes.len() - 1] {
+            assert!(RunCheckpoint::decode(&bytes[..cut]).is_err(), "cut at {cut}");
+        }
+        let mut bad = bytes.clone();
+        bad[40] ^= 1;
+        let e = RunCheckpoint::decode(&bad).unwrap_err().to_string();
+        assert!(e.contains("checksum"), "{e}");
+    }
+}

@@ -1,0 +1,97 @@
+//! Checkpoint and resume: a run killed at a random moment and resumed
+//! writes the same bytes as a run never stopped; SIGTERM stops at the next
+//! frame with a checkpoint, a readable frames.parquet and exit code 130.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::{Duration, SystemTime, UNIX_EPOCH};
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// T1 at 0.015 m with the tailgate, started full (so the controller and
+/// the buffers all carry state across the checkpoint), 0.6 s.
+fn command(out: &Path, extra: &[&str]) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_sph-run"));
+    c.arg(root().join("cases/T1.toml")).arg("--out").arg(out).arg("-q");
+    for s in [
+        "particles.spacing=0.015",
+        "time.end=0.6",
+        "output.interval=0.05",
+        "scene.tailgate=true",
+        "scene.initially_dry=false",
+    ] {
+        c.arg("--set").arg(s);
+    }
+    c.args(extra);
+    c
+}
+
+#[test]
+fn killed_and_resumed_run_is_bitwise_identical() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (dir.path().join("a"), dir.path().join("b"));
+    let started = std::time::Instant::now();
+    assert!(command(&a, &["--checkpoint-every", "0"]).status().unwrap().success());
+    let full = started.elapsed();
+
+    // Checkpoints every 0.06 s of wall time; SIGKILL somewhere in the run.
+    let nanos = SystemTime::now().duration_since(UNIX_EPOCH).unwrap().subsec_nanos() as f64;
+    let fraction = 0.2 + 0.6 * nanos / 1e9;
+    let mut child = command(&b, &["--checkpoint-every", "0.001"]).spawn().unwrap();
+    std::thread::sleep(Duration::from_secs_f64(fraction * full.as_secs_f64()));
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let had_checkpoint = b.join("checkpoint.bin").exists();
+    let status = command(&b, &["--checkpoint-every", "0.001", "--resume"])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let (fa, fb) = (
+        std::fs::read(a.join("frames.parquet")).unwrap(),
+        std::fs::read(b.join("frames.parquet")).unwrap(),
+    );
+    assert!(
+        fa == fb,
+        "frames differ after a kill at {:.0} % of the run (checkpoint present: {had_checkpoint})",
+        100.0 * fraction
+    );
+    assert!(!b.join("checkpoint.bin").exists() && !b.join(".frames.parts").exists());
+}
+
+#[test]
+fn sigterm_checkpoints_and_leaves_readable_frames() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let mut child = command(&out, &["--checkpoint-every", "0"]).spawn().unwrap();
+    // Wait for the first frames, then ask it to stop.
+    let parts = out.join(".frames.parts");
+    let deadline = std::time::Instant::now() + Duration::from_secs(60);
+    while !parts.exists() && std::time::Instant::now() < deadline {
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    std::thread::sleep(Duration::from_millis(500));
+    let killed = Command::new("kill")
+        .arg("-TERM")
+        .arg(child.id().to_string())
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let status = child.wait().unwrap();
+    if status.success() {
+        // The run was faster than the signal: nothing left to check.
+        return;
+    }
+    assert_eq!(status.code(), Some(130));
+    let info: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
+    assert!(info["finished"].as_str().unwrap().contains("--resume"), "{info}");
+    assert!(out.join("checkpoint.bin").exists());
+    let frames = sph_run::frames_reader::read_frames(&out.join("frames.parquet")).unwrap();
+    assert!(!frames.is_empty());
+    // Resuming finishes the run.
+    assert!(command(&out, &["--resume"]).status().unwrap().success());
+    let frames = sph_run::frames_reader::read_frames(&out.join("frames.parquet")).unwrap();
+    assert_eq!(frames.len(), 13);
+}
