@@ -117,7 +117,7 @@ pub struct KEpsInput<'a> {
 /// Rates of every real particle into `out`.
 pub fn k_epsilon_rates(model: &KEpsilon, input: &KEpsInput, out: &mut [KEpsRates]) {
     let kern = input.kernel;
-    let eta_sq = 0.01 * kern.h() * kern.h();
+    let eta_sq = crate::momentum::VISCOUS_ETA_SQ * kern.h() * kern.h();
     let w0 = kern.value(0.0);
     out.par_iter_mut().enumerate().for_each(|(i, o)| {
         let xi = input.pos[i];

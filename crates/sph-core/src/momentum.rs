@@ -4,6 +4,15 @@
 
 use crate::math::{Real, Vec2};
 
+/// Regularisation eta^2 / h^2 of the viscous terms' 1 / (r^2 + eta^2).
+/// Morris et al. use 0.01, which lowers a nearest-neighbour term by
+/// r^2 / (r^2 + eta^2) = 0.978 at h = 1.5 spacings: Poiseuille ran 1.8 %
+/// too fast at the steady state at every resolution. With the Wendland
+/// kernel r . gradW / r^2 is finite at r = 0, so the term needs almost no
+/// regularisation; 1e-4 keeps the bias below 0.02 %. (The artificial
+/// viscosity keeps 0.01: its (v . r) / (r^2 + eta^2) grows as 1 / r.)
+pub const VISCOUS_ETA_SQ: Real = 1e-4;
+
 /// Pressure acceleration of i due to j [m/s^2]:
 /// -m_j (p_i/rho_i^2 + p_j/rho_j^2) gradW_ij, with `p_over_rho2` = p/rho^2.
 #[inline]

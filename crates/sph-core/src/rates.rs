@@ -55,6 +55,8 @@ pub struct RateTerms {
     pub alpha_c0_h: Real,
     /// Use L_i gradW in the continuity equation.
     pub renormalise: bool,
+    /// Also sum the gradient of the particle concentration (for shifting).
+    pub shifting: bool,
 }
 
 /// Outputs of a pass, one entry per real particle.
@@ -69,6 +71,9 @@ pub struct PassOutput<'a> {
     /// i nor its own images [-]; about 0.75 inside the fluid, 0.3 at a flat
     /// free surface, near 0 for a drop in the air.
     pub fluid_support: &'a mut [Real],
+    /// Gradient of the particle concentration, sum_j V_j gradW_ij [1/m]
+    /// (written only when `RateTerms::shifting`).
+    pub concentration_gradient: &'a mut [Vec2],
 }
 
 /// Maxima over the real particles, for the time step and blow-up checks.
@@ -109,12 +114,16 @@ pub fn compute_rates(input: &PassInput, terms: &RateTerms, out: PassOutput) -> R
     };
     macro_rules! dispatch {
         ($($v:ident),*) => {
-            match (visc, terms.alpha_c0_h > 0.0, terms.renormalise) {
+            match (visc, terms.alpha_c0_h > 0.0, terms.renormalise, terms.shifting) {
                 $(
-                    ($v, false, false) => run::<$v, false, false>(input, terms, out),
-                    ($v, false, true) => run::<$v, false, true>(input, terms, out),
-                    ($v, true, false) => run::<$v, true, false>(input, terms, out),
-                    ($v, true, true) => run::<$v, true, true>(input, terms, out),
+                    ($v, false, false, false) => run::<$v, false, false, false>(input, terms, out),
+                    ($v, false, true, false) => run::<$v, false, true, false>(input, terms, out),
+                    ($v, true, false, false) => run::<$v, true, false, false>(input, terms, out),
+                    ($v, true, true, false) => run::<$v, true, true, false>(input, terms, out),
+                    ($v, false, false, true) => run::<$v, false, false, true>(input, terms, out),
+                    ($v, false, true, true) => run::<$v, false, true, true>(input, terms, out),
+                    ($v, true, false, true) => run::<$v, true, false, true>(input, terms, out),
+                    ($v, true, true, true) => run::<$v, true, true, true>(input, terms, out),
                 )*
                 _ => unreachable!("viscosity mode {visc}"),
             }
@@ -123,7 +132,7 @@ pub fn compute_rates(input: &PassInput, terms: &RateTerms, out: PassOutput) -> R
     dispatch!(NO_VISCOSITY, LAMINAR, EDDY)
 }
 
-fn run<const VISC: u8, const AV: bool, const RENORM: bool>(
+fn run<const VISC: u8, const AV: bool, const RENORM: bool, const SHIFT: bool>(
     input: &PassInput,
     terms: &RateTerms,
     out: PassOutput,
@@ -131,13 +140,15 @@ fn run<const VISC: u8, const AV: bool, const RENORM: bool>(
     let k = input.kernel;
     let w0 = k.value(0.0);
     let eta_sq = 0.01 * k.h() * k.h();
+    let visc_eta_sq = crate::momentum::VISCOUS_ETA_SQ * k.h() * k.h();
     let supp_sq = k.support_sq();
     out.acc
         .par_iter_mut()
         .zip(out.drho.par_iter_mut())
         .zip(out.smoothed_vel.par_iter_mut().zip(out.fluid_support.par_iter_mut()))
+        .zip(out.concentration_gradient.par_iter_mut())
         .enumerate()
-        .map(|(i, ((acc_out, drho_out), (sm_out, support_out)))| {
+        .map(|(i, (((acc_out, drho_out), (sm_out, support_out)), grad_c_out))| {
             let xi = input.pos[i];
             let vi = input.vel[i];
             let rho_i = input.rho[i];
@@ -153,6 +164,7 @@ fn run<const VISC: u8, const AV: bool, const RENORM: bool>(
             let mut shepard = ShepardSum::with_self(input.mass[i] / rho_i, w0, vi);
             let id_i = input.id[i];
             let mut support = 0.0;
+            let mut grad_c = Vec2::zeros();
             for &j in input.nl.of(i) {
                 let j = j as usize;
                 let rij = xi - input.pos[j];
@@ -169,11 +181,12 @@ fn run<const VISC: u8, const AV: bool, const RENORM: bool>(
                 acc += pressure_acceleration(mj, pr_i, input.p[j] / (rho_j * rho_j), grad);
                 if VISC == LAMINAR {
                     let vij_visc = vi - input.vel_visc[j];
-                    acc += laminar_viscous_acceleration(mj, terms.viscosity, rho_i, rho_j, r_sq, f, eta_sq, vij_visc);
+                    acc +=
+                        laminar_viscous_acceleration(mj, terms.viscosity, rho_i, rho_j, r_sq, f, visc_eta_sq, vij_visc);
                 } else if VISC == EDDY {
                     let vij_visc = vi - input.vel_visc[j];
                     let nu_j = terms.viscosity + input.nu_t[j];
-                    acc += eddy_viscous_acceleration(mj, nu_i, nu_j, rho_i, rho_j, r_sq, f, eta_sq, vij_visc);
+                    acc += eddy_viscous_acceleration(mj, nu_i, nu_j, rho_i, rho_j, r_sq, f, visc_eta_sq, vij_visc);
                 }
                 if AV {
                     acc += artificial_viscous_acceleration(
@@ -190,6 +203,9 @@ fn run<const VISC: u8, const AV: bool, const RENORM: bool>(
                 }
                 drho += density_rate(mj, vij, if RENORM { li * grad } else { grad });
                 shepard.add(mj / rho_j, w, vj);
+                if SHIFT {
+                    grad_c += grad * (mj / rho_j);
+                }
                 if input.id[j] != id_i {
                     support += mj / rho_j * w;
                 }
@@ -198,6 +214,9 @@ fn run<const VISC: u8, const AV: bool, const RENORM: bool>(
             *drho_out = drho;
             *sm_out = shepard.average();
             *support_out = support;
+            if SHIFT {
+                *grad_c_out = grad_c;
+            }
             RateMaxima {
                 speed: vi.norm(),
                 acc: acc.norm(),

@@ -33,6 +33,11 @@ pub struct Scene {
     pub xsph: Real,
     /// Renormalised kernel gradient in the continuity equation.
     pub renormalise: bool,
+    /// Particle shifting coefficient A [-] (0: off, as in the paper, whose
+    /// jump toe has physical voids): each step a particle inside the fluid
+    /// moves by -A h |v| dt sum_j V_j gradW_ij (Fickian shifting in the form
+    /// of Skillen et al. 2013), at most 0.1 h.
+    pub shifting: Real,
     /// Pressure smoothing (None: off).
     pub pressure_smoothing: Option<PressureSmoothing>,
     /// Time-step limits.
@@ -77,6 +82,7 @@ impl Scene {
             artificial_viscosity: 0.0,
             xsph: 0.01,
             renormalise: true,
+            shifting: 0.0,
             pressure_smoothing: Some(PressureSmoothing::default()),
             time_step: TimeStepControl::default(),
             walls: Vec::new(),
@@ -104,7 +110,7 @@ impl Scene {
         if !(self.eos.c0 > 0.0 && self.eos.rho0 > 0.0) {
             return bad("speed of sound and reference density must be positive".into());
         }
-        if self.viscosity < 0.0 || self.artificial_viscosity < 0.0 {
+        if self.viscosity < 0.0 || self.artificial_viscosity < 0.0 || self.shifting < 0.0 {
             return bad("viscosities must not be negative".into());
         }
         if !(0.0..=1.0).contains(&self.xsph) {

@@ -44,6 +44,10 @@ use crate::xsph::transport_velocity;
 /// particle counts as a wall contact rather than a wall crossing.
 pub const GRAZING_DEPTH: Real = 0.01;
 
+/// Fluid support (sum_j V_j W_ij without i) above which a particle is inside
+/// the fluid and may be shifted; about 0.75 in the bulk, 0.3 at a free surface.
+const SHIFT_MIN_SUPPORT: Real = 0.6;
+
 /// Running statistics of the time step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepStats {
@@ -110,6 +114,7 @@ pub struct Simulation {
     drho: Vec<Real>,
     smoothed_vel: Vec<Vec2>,
     fluid_support: Vec<Real>,
+    concentration_gradient: Vec<Vec2>,
     correction: Vec<Mat2>,
     scratch: Vec<Real>,
     open: OpenBoundaries,
@@ -138,6 +143,7 @@ impl Simulation {
             eddy_viscosity: scene.turbulence.is_some(),
             alpha_c0_h: scene.artificial_viscosity * scene.eos.c0 * scene.h,
             renormalise: scene.renormalise,
+            shifting: scene.shifting > 0.0,
         };
         let mut particles = Particles::default();
         for (k, init) in scene.particles.iter().enumerate() {
@@ -176,6 +182,7 @@ impl Simulation {
             drho: Vec::new(),
             smoothed_vel: Vec::new(),
             fluid_support: Vec::new(),
+            concentration_gradient: Vec::new(),
             correction: Vec::new(),
             scratch: Vec::new(),
             open,
@@ -437,6 +444,7 @@ impl Simulation {
 
         // Corrector with the half-step rates.
         let started = Instant::now();
+        let (shift_a, h) = (self.scene.shifting, self.scene.h);
         let moved = {
             let p = &mut self.particles;
             let (pos, vel, rho, pr) = (&mut p.pos[..n], &mut p.vel[..n], &mut p.rho[..n], &mut p.p[..n]);
@@ -447,7 +455,12 @@ impl Simulation {
                 .map(|(i, ((x, v), (r, pp)))| {
                     let v0 = self.vel0[i];
                     let v1 = v0 + dt * self.acc[i];
-                    let step = dt * transport_velocity(phi, self.smoothed_vel[i], 0.5 * (v0 + v1));
+                    let mut step = dt * transport_velocity(phi, self.smoothed_vel[i], 0.5 * (v0 + v1));
+                    if shift_a > 0.0 && self.fluid_support[i] > SHIFT_MIN_SUPPORT {
+                        let d = -shift_a * h * v1.norm() * dt * self.concentration_gradient[i];
+                        let len = d.norm();
+                        step += if len > 0.1 * h { d * (0.1 * h / len) } else { d };
+                    }
                     *x = self.pos0[i] + step;
                     *v = v1;
                     *r = self.rho0[i] + dt * self.drho[i];
@@ -582,6 +595,7 @@ impl Simulation {
         self.drho.resize(n, 0.0);
         self.smoothed_vel.resize(n, Vec2::zeros());
         self.fluid_support.resize(n, 0.0);
+        self.concentration_gradient.resize(n, Vec2::zeros());
         let started = Instant::now();
         let p = &self.particles;
         if self.scene.turbulence.is_some() {
@@ -615,6 +629,7 @@ impl Simulation {
                 drho: &mut self.drho,
                 smoothed_vel: &mut self.smoothed_vel,
                 fluid_support: &mut self.fluid_support,
+                concentration_gradient: &mut self.concentration_gradient,
             },
         );
         self.phases.interactions += started.elapsed().as_secs_f64();

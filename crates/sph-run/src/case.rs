@@ -160,6 +160,8 @@ pub struct NumericsSection {
     /// Fluid support below which a particle is spray and gets the density
     /// of p0 (0: off).
     pub spray_threshold: f64,
+    /// Particle shifting coefficient A (0: off).
+    pub shifting: f64,
 }
 
 impl Default for NumericsSection {
@@ -172,6 +174,7 @@ impl Default for NumericsSection {
             skin: 0.1,
             pressure_smoothing: SmoothingSection::default(),
             spray_threshold: 0.0,
+            shifting: 0.0,
         }
     }
 }

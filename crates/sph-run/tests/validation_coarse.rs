@@ -77,6 +77,18 @@ fn taylor_green_early_decay() {
     assert!(rel < 0.01, "KE off by {rel}");
 }
 
+/// Taylor-Green at L/25 over 1 s: the kinetic-energy decay rate (fit over
+/// 0.1-1 s) within 3 % of 16 pi^2 / Re (measured 0.07 % with the case's
+/// shifting; 21 % without it, when the lattice strings at the hyperbolic
+/// points after 0.15 s).
+#[test]
+fn taylor_green_decay_rate_with_shifting() {
+    let dir = tempfile::tempdir().unwrap();
+    let c = case("taylor_green", &["particles.spacing=0.04"]);
+    let (s, _) = run_and_score(&c, dir.path());
+    assert!(metric(&s, "KE decay rate") < 0.03, "{s:?}");
+}
+
 /// Dam break at a/20: the front within 10 % of Martin & Moyce on average
 /// for 0.8 <= T <= 2.5.
 #[test]

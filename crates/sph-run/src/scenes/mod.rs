@@ -69,6 +69,7 @@ pub fn build_scene(case: &Case) -> BuiltScene {
     let n = &case.numerics;
     scene.xsph = n.xsph;
     scene.renormalise = n.renormalise;
+    scene.shifting = n.shifting;
     scene.artificial_viscosity = n.artificial_viscosity;
     scene.skin = n.skin;
     scene.spray_threshold = (n.spray_threshold > 0.0).then_some(n.spray_threshold);
