@@ -1,7 +1,7 @@
 //! `DIR/checkpoint.bin`: everything a run needs to carry on from its last
 //! checkpoint and end with the same bytes as a run never stopped.
 //!
-//! Format: the magic `SPHCKPT1`, then little-endian fields (vectors with a
+//! Format: the magic `SPHCKPT2`, then little-endian fields (vectors with a
 //! u64 length first), then an FNV-1a 64 checksum of all bytes before it, so
 //! a truncated or damaged file is refused, never half read. Written
 //! atomically (temporary name, then rename).
@@ -11,7 +11,7 @@ use std::path::Path;
 use anyhow::{bail, Context, Result};
 use sph_core::{Kind, OpenState, SolverState, StepStats};
 
-const MAGIC: &[u8; 8] = b"SPHCKPT1";
+const MAGIC: &[u8; 8] = b"SPHCKPT2";
 
 /// File name of the checkpoint inside a run directory.
 pub const FILE: &str = "checkpoint.bin";
@@ -21,6 +21,9 @@ pub const FILE: &str = "checkpoint.bin";
 pub struct RunCheckpoint {
     /// Digest of the case text (a resumed run must run the same case).
     pub case_digest: u64,
+    /// Digest of the git revision of the build that wrote it (a resumed run
+    /// of another build is allowed, with a warning).
+    pub build_digest: u64,
     /// Index of the last frame written.
     pub frame: u64,
     /// Complete frame parts on disk.
@@ -118,6 +121,7 @@ impl RunCheckpoint {
         let mut o = Out::default();
         o.0.extend_from_slice(MAGIC);
         o.u64(self.case_digest);
+        o.u64(self.build_digest);
         o.u64(self.frame);
         o.u64(self.parts as u64);
         o.f64(self.loop_s);
@@ -174,6 +178,7 @@ impl RunCheckpoint {
         }
         let mut i = In { bytes: body, at: 8 };
         let case_digest = i.u64()?;
+        let build_digest = i.u64()?;
         let frame = i.u64()?;
         let parts = i.u64()? as u32;
         let loop_s = i.f64()?;
@@ -222,6 +227,7 @@ impl RunCheckpoint {
         }
         Ok(Self {
             case_digest,
+            build_digest,
             frame,
             parts,
             loop_s,
@@ -279,6 +285,7 @@ mod tests {
     fn sample() -> RunCheckpoint {
         RunCheckpoint {
             case_digest: 42,
+            build_digest: 43,
             frame: 7,
             parts: 2,
             loop_s: 1.5,

@@ -44,6 +44,15 @@ struct Args {
 
 fn main() -> ExitCode {
     let args = Args::parse();
+    // Warnings (a Mach number above 0.1, a resume across builds) on stderr;
+    // RUST_LOG overrides the level.
+    tracing_subscriber::fmt()
+        .with_writer(std::io::stderr)
+        .with_target(false)
+        .with_ansi(std::io::IsTerminal::is_terminal(&std::io::stderr()))
+        .without_time()
+        .with_env_filter(tracing_subscriber::EnvFilter::try_from_default_env().unwrap_or_else(|_| "warn".into()))
+        .init();
     let case = match load_case(&args.case, &args.set) {
         Ok(c) => c,
         Err(e) => {

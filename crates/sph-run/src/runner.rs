@@ -96,6 +96,12 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
                 opts.out.join(crate::checkpoint::FILE).display()
             );
         }
+        if c.build_digest != digest(GIT_REVISION.as_bytes()) {
+            tracing::warn!(
+                "{}: the checkpoint was written by another build than {GIT_REVISION}; the continued run mixes the two",
+                opts.out.display()
+            );
+        }
     } else if opts.resume && opts.progress {
         eprintln!(
             "{}: no checkpoint in {}; starting at t = 0",
@@ -185,6 +191,7 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
             output_time += start.elapsed();
             RunCheckpoint {
                 case_digest,
+                build_digest: digest(GIT_REVISION.as_bytes()),
                 frame: k as u64,
                 parts,
                 loop_s: loop_time.as_secs_f64(),
