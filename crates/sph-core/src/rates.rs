@@ -57,6 +57,11 @@ pub struct RateTerms {
     pub renormalise: bool,
     /// Also sum the gradient of the particle concentration (for shifting).
     pub shifting: bool,
+    /// delta c0 h of the density diffusion [m^2/s] (0: term off).
+    pub delta_c0_h: Real,
+    /// rho0 g / c0^2 [kg/m^4]: the hydrostatic density gradient, which the
+    /// density diffusion leaves alone.
+    pub hydrostatic_density_gradient: Vec2,
 }
 
 /// Outputs of a pass, one entry per real particle.
@@ -202,6 +207,13 @@ fn run<const VISC: u8, const AV: bool, const RENORM: bool, const SHIFT: bool>(
                     );
                 }
                 drho += density_rate(mj, vij, if RENORM { li * grad } else { grad });
+                if terms.delta_c0_h > 0.0 {
+                    // Density diffusion of the departure from hydrostatic
+                    // density (delta-SPH with the hydrostatic part taken
+                    // out, so still water and a free surface are left alone).
+                    let psi = (rho_i - rho_j) - terms.hydrostatic_density_gradient.dot(&rij);
+                    drho += 2.0 * terms.delta_c0_h * psi * f * r_sq / (r_sq + eta_sq) * mj / rho_j;
+                }
                 shepard.add(mj / rho_j, w, vj);
                 if SHIFT {
                     grad_c += grad * (mj / rho_j);

@@ -38,6 +38,10 @@ pub struct Scene {
     /// moves by -A h |v| dt sum_j V_j gradW_ij (Fickian shifting in the form
     /// of Skillen et al. 2013), at most 0.1 h.
     pub shifting: Real,
+    /// Density diffusion coefficient delta [-] (0: off; delta-SPH of
+    /// Molteni & Colagrossi 2009 applied to the departure from the
+    /// hydrostatic density, so that still water is an exact equilibrium).
+    pub density_diffusion: Real,
     /// Pressure smoothing (None: off).
     pub pressure_smoothing: Option<PressureSmoothing>,
     /// Time-step limits.
@@ -83,6 +87,7 @@ impl Scene {
             xsph: 0.01,
             renormalise: true,
             shifting: 0.0,
+            density_diffusion: 0.0,
             pressure_smoothing: Some(PressureSmoothing::default()),
             time_step: TimeStepControl::default(),
             walls: Vec::new(),
@@ -110,7 +115,11 @@ impl Scene {
         if !(self.eos.c0 > 0.0 && self.eos.rho0 > 0.0) {
             return bad("speed of sound and reference density must be positive".into());
         }
-        if self.viscosity < 0.0 || self.artificial_viscosity < 0.0 || self.shifting < 0.0 {
+        if self.viscosity < 0.0
+            || self.artificial_viscosity < 0.0
+            || self.shifting < 0.0
+            || self.density_diffusion < 0.0
+        {
             return bad("viscosities must not be negative".into());
         }
         if !(0.0..=1.0).contains(&self.xsph) {

@@ -144,6 +144,8 @@ impl Simulation {
             alpha_c0_h: scene.artificial_viscosity * scene.eos.c0 * scene.h,
             renormalise: scene.renormalise,
             shifting: scene.shifting > 0.0,
+            delta_c0_h: scene.density_diffusion * scene.eos.c0 * scene.h,
+            hydrostatic_density_gradient: scene.gravity * (scene.eos.rho0 / (scene.eos.c0 * scene.eos.c0)),
         };
         let mut particles = Particles::default();
         for (k, init) in scene.particles.iter().enumerate() {

@@ -162,6 +162,8 @@ pub struct NumericsSection {
     pub spray_threshold: f64,
     /// Particle shifting coefficient A (0: off).
     pub shifting: f64,
+    /// Density diffusion delta (0: off).
+    pub density_diffusion: f64,
 }
 
 impl Default for NumericsSection {
@@ -175,6 +177,7 @@ impl Default for NumericsSection {
             pressure_smoothing: SmoothingSection::default(),
             spray_threshold: 0.0,
             shifting: 0.0,
+            density_diffusion: 0.0,
         }
     }
 }

@@ -55,6 +55,30 @@ fn hydrostatic_tank_holds_its_pressure() {
     assert_eq!(info.wall_pushes, 0);
 }
 
+/// Still water at 0.02 m without pressure smoothing: with the density
+/// diffusion (delta = 0.1, hydrostatic part left alone) the acoustic
+/// transient decays and max |v| stays below 0.5 % of sqrt(g H) over 1.2 s
+/// (measured 0.02 %); with neither, the top row goes into tension and the
+/// tank reaches 6.7 % by 1.2 s.
+#[test]
+fn density_diffusion_keeps_still_water_still() {
+    let dir = tempfile::tempdir().unwrap();
+    let c = case(
+        "hydrostatic",
+        &[
+            "particles.spacing=0.02",
+            "time.end=1.2",
+            "output.interval=0.1",
+            "numerics.pressure_smoothing.enabled=false",
+            "numerics.density_diffusion=0.1",
+        ],
+    );
+    let (s, info) = run_and_score(&c, dir.path());
+    assert!(metric(&s, "max speed") < 0.005, "{s:?}");
+    assert!(metric(&s, "bed pressure") < 0.01, "{s:?}");
+    assert_eq!(info.wall_pushes, 0);
+}
+
 /// Poiseuille at L/10: u(y) within 3 % (L2) of the series at t = 0.1 L^2/nu.
 #[test]
 fn poiseuille_transient_matches_series() {

@@ -70,6 +70,7 @@ pub fn build_scene(case: &Case) -> BuiltScene {
     scene.xsph = n.xsph;
     scene.renormalise = n.renormalise;
     scene.shifting = n.shifting;
+    scene.density_diffusion = n.density_diffusion;
     scene.artificial_viscosity = n.artificial_viscosity;
     scene.skin = n.skin;
     scene.spray_threshold = (n.spray_threshold > 0.0).then_some(n.spray_threshold);
