@@ -36,7 +36,7 @@ pub enum Kind {
 
 /// Structure-of-arrays particle state. Every Vec has length `len()`,
 /// except `kind`, which covers the real particles only.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct Particles {
     /// Position [m].
     pub pos: Vec<Vec2>,
@@ -116,6 +116,25 @@ impl Particles {
         self.nu_t.truncate(n);
         self.k.truncate(n);
         self.eps.truncate(n);
+    }
+
+    /// A copy of the real particles alone.
+    pub fn real_only(&self) -> Particles {
+        let n = self.n_real;
+        Particles {
+            pos: self.pos[..n].to_vec(),
+            vel: self.vel[..n].to_vec(),
+            vel_visc: self.vel_visc[..n].to_vec(),
+            rho: self.rho[..n].to_vec(),
+            p: self.p[..n].to_vec(),
+            mass: self.mass[..n].to_vec(),
+            id: self.id[..n].to_vec(),
+            nu_t: self.nu_t[..n].to_vec(),
+            k: self.k[..n].to_vec(),
+            eps: self.eps[..n].to_vec(),
+            kind: self.kind[..n].to_vec(),
+            n_real: n,
+        }
     }
 
     /// Keep only the real particles for which `keep` is true (images must

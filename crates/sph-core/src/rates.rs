@@ -1,9 +1,10 @@
 //! The fused interaction pass of one stage: pressure and viscous
 //! accelerations, density rate, and the Shepard-averaged velocity for XSPH.
 //!
-//! The pair loop is monomorphised over the terms a scene uses (laminar
-//! viscosity, artificial viscosity, renormalised continuity), so a term that
-//! is off is not even a branch in the loop.
+//! The pair loop is monomorphised over the terms a scene uses (viscosity
+//! mode; artificial viscosity, renormalised continuity, shifting's
+//! concentration gradient and density diffusion as bits of `TERMS`), so a
+//! term that is off is not even a branch in the loop.
 
 use rayon::prelude::*;
 
@@ -108,6 +109,15 @@ const LAMINAR: u8 = 1;
 /// Laminar plus per-particle eddy viscosity.
 const EDDY: u8 = 2;
 
+/// Optional terms of the pass, as bits of the `TERMS` parameter of [`run`].
+const ARTIFICIAL_VISCOSITY: u8 = 1;
+/// Renormalised gradient in continuity.
+const RENORMALISE: u8 = 2;
+/// Concentration gradient for shifting.
+const SHIFTING: u8 = 4;
+/// Density diffusion.
+const DENSITY_DIFFUSION: u8 = 8;
+
 /// Run the pass for every real particle.
 pub fn compute_rates(input: &PassInput, terms: &RateTerms, out: PassOutput) -> RateMaxima {
     let visc = if terms.eddy_viscosity {
@@ -117,31 +127,34 @@ pub fn compute_rates(input: &PassInput, terms: &RateTerms, out: PassOutput) -> R
     } else {
         NO_VISCOSITY
     };
-    macro_rules! dispatch {
-        ($($v:ident),*) => {
-            match (visc, terms.alpha_c0_h > 0.0, terms.renormalise, terms.shifting) {
-                $(
-                    ($v, false, false, false) => run::<$v, false, false, false>(input, terms, out),
-                    ($v, false, true, false) => run::<$v, false, true, false>(input, terms, out),
-                    ($v, true, false, false) => run::<$v, true, false, false>(input, terms, out),
-                    ($v, true, true, false) => run::<$v, true, true, false>(input, terms, out),
-                    ($v, false, false, true) => run::<$v, false, false, true>(input, terms, out),
-                    ($v, false, true, true) => run::<$v, false, true, true>(input, terms, out),
-                    ($v, true, false, true) => run::<$v, true, false, true>(input, terms, out),
-                    ($v, true, true, true) => run::<$v, true, true, true>(input, terms, out),
-                )*
-                _ => unreachable!("viscosity mode {visc}"),
+    let flags = if terms.alpha_c0_h > 0.0 {
+        ARTIFICIAL_VISCOSITY
+    } else {
+        0
+    } | if terms.renormalise { RENORMALISE } else { 0 }
+        | if terms.shifting { SHIFTING } else { 0 }
+        | if terms.delta_c0_h > 0.0 { DENSITY_DIFFUSION } else { 0 };
+    macro_rules! with_flags {
+        ($v:ident: $($f:literal)*) => {
+            match flags {
+                $($f => run::<$v, $f>(input, terms, out),)*
+                _ => unreachable!("term flags {flags}"),
             }
         };
     }
-    dispatch!(NO_VISCOSITY, LAMINAR, EDDY)
+    match visc {
+        NO_VISCOSITY => with_flags!(NO_VISCOSITY: 0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15),
+        LAMINAR => with_flags!(LAMINAR: 0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15),
+        EDDY => with_flags!(EDDY: 0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15),
+        _ => unreachable!("viscosity mode {visc}"),
+    }
 }
 
-fn run<const VISC: u8, const AV: bool, const RENORM: bool, const SHIFT: bool>(
-    input: &PassInput,
-    terms: &RateTerms,
-    out: PassOutput,
-) -> RateMaxima {
+fn run<const VISC: u8, const TERMS: u8>(input: &PassInput, terms: &RateTerms, out: PassOutput) -> RateMaxima {
+    let av = TERMS & ARTIFICIAL_VISCOSITY != 0;
+    let renorm = TERMS & RENORMALISE != 0;
+    let shift = TERMS & SHIFTING != 0;
+    let diffusion = TERMS & DENSITY_DIFFUSION != 0;
     let k = input.kernel;
     let w0 = k.value(0.0);
     let eta_sq = 0.01 * k.h() * k.h();
@@ -158,7 +171,7 @@ fn run<const VISC: u8, const AV: bool, const RENORM: bool, const SHIFT: bool>(
             let vi = input.vel[i];
             let rho_i = input.rho[i];
             let pr_i = input.p[i] / (rho_i * rho_i);
-            let li = if RENORM { input.correction[i] } else { Mat2::identity() };
+            let li = if renorm { input.correction[i] } else { Mat2::identity() };
             let nu_i = if VISC == EDDY {
                 terms.viscosity + input.nu_t[i]
             } else {
@@ -193,7 +206,7 @@ fn run<const VISC: u8, const AV: bool, const RENORM: bool, const SHIFT: bool>(
                     let nu_j = terms.viscosity + input.nu_t[j];
                     acc += eddy_viscous_acceleration(mj, nu_i, nu_j, rho_i, rho_j, r_sq, f, visc_eta_sq, vij_visc);
                 }
-                if AV {
+                if av {
                     acc += artificial_viscous_acceleration(
                         mj,
                         terms.alpha_c0_h,
@@ -206,8 +219,8 @@ fn run<const VISC: u8, const AV: bool, const RENORM: bool, const SHIFT: bool>(
                         grad,
                     );
                 }
-                drho += density_rate(mj, vij, if RENORM { li * grad } else { grad });
-                if terms.delta_c0_h > 0.0 {
+                drho += density_rate(mj, vij, if renorm { li * grad } else { grad });
+                if diffusion {
                     // Density diffusion of the departure from hydrostatic
                     // density (delta-SPH with the hydrostatic part taken
                     // out, so still water and a free surface are left alone).
@@ -215,7 +228,7 @@ fn run<const VISC: u8, const AV: bool, const RENORM: bool, const SHIFT: bool>(
                     drho += 2.0 * terms.delta_c0_h * psi * f * r_sq / (r_sq + eta_sq) * mj / rho_j;
                 }
                 shepard.add(mj / rho_j, w, vj);
-                if SHIFT {
+                if shift {
                     grad_c += grad * (mj / rho_j);
                 }
                 if input.id[j] != id_i {
@@ -226,7 +239,7 @@ fn run<const VISC: u8, const AV: bool, const RENORM: bool, const SHIFT: bool>(
             *drho_out = drho;
             *sm_out = shepard.average();
             *support_out = support;
-            if SHIFT {
+            if shift {
                 *grad_c_out = grad_c;
             }
             RateMaxima {

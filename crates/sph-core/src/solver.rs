@@ -29,7 +29,7 @@ use crate::k_epsilon::{k_epsilon_rates, KEpsInput, KEpsRates};
 use crate::kernel::WendlandC2;
 use crate::math::{Mat2, Real, Vec2};
 use crate::neighbours::{CellGrid, NeighbourList};
-use crate::particles::{Kind, ParticleInit, Particles, PermuteScratch};
+use crate::particles::{Kind, Particles, PermuteScratch};
 use crate::pressure_smoothing::{blend, smoothed_pressure};
 use crate::rates::{compute_rates, PassInput, PassOutput, RateMaxima, RateTerms};
 use crate::renormalise::correction_matrices;
@@ -337,21 +337,10 @@ impl Simulation {
     /// Snapshot of the state carried from epoch to epoch; bitwise faithful
     /// when taken right after [`Self::new_epoch`].
     pub fn state(&self) -> SolverState {
-        let p = &self.particles;
-        let n = p.n_real;
         SolverState {
             time: self.time,
             stats: self.stats,
-            pos: p.pos[..n].iter().map(|x| [x.x, x.y]).collect(),
-            vel: p.vel[..n].iter().map(|x| [x.x, x.y]).collect(),
-            rho: p.rho[..n].to_vec(),
-            p: p.p[..n].to_vec(),
-            mass: p.mass[..n].to_vec(),
-            id: p.id[..n].to_vec(),
-            nu_t: p.nu_t[..n].to_vec(),
-            k: p.k[..n].to_vec(),
-            eps: p.eps[..n].to_vec(),
-            kind: p.kind[..n].to_vec(),
+            particles: self.particles.real_only(),
             open: self.open.state(),
         }
     }
@@ -359,38 +348,8 @@ impl Simulation {
     /// Set up `scene` and carry on from `state` (taken from a simulation of
     /// the same scene right after [`Self::new_epoch`]).
     pub fn resume(scene: Scene, state: &SolverState) -> Result<Self, SphError> {
-        let n = state.pos.len();
-        let lengths = [
-            state.vel.len(),
-            state.rho.len(),
-            state.p.len(),
-            state.mass.len(),
-            state.id.len(),
-            state.nu_t.len(),
-            state.k.len(),
-            state.eps.len(),
-            state.kind.len(),
-        ];
-        if lengths.iter().any(|&l| l != n) {
-            return Err(SphError::InvalidScene(
-                "resumed state: arrays of different lengths".into(),
-            ));
-        }
         let mut sim = Self::new(scene)?;
-        let mut p = Particles::default();
-        for i in 0..n {
-            let init = ParticleInit {
-                pos: Vec2::new(state.pos[i][0], state.pos[i][1]),
-                vel: Vec2::new(state.vel[i][0], state.vel[i][1]),
-                rho: state.rho[i],
-                mass: state.mass[i],
-            };
-            p.push_real_kind(init, state.id[i], state.p[i], state.kind[i]);
-        }
-        p.nu_t.copy_from_slice(&state.nu_t);
-        p.k.copy_from_slice(&state.k);
-        p.eps.copy_from_slice(&state.eps);
-        sim.particles = p;
+        sim.particles = state.particles.real_only();
         sim.open.restore(&state.open);
         sim.time = state.time;
         sim.new_epoch()?;

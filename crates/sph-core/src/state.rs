@@ -9,7 +9,7 @@
 //! [`Simulation::new_epoch`]: crate::Simulation::new_epoch
 
 use crate::math::Real;
-use crate::particles::Kind;
+use crate::particles::{Kind, Particles};
 use crate::solver::StepStats;
 
 /// Real particles, clock and open-boundary state of a simulation.
@@ -19,26 +19,8 @@ pub struct SolverState {
     pub time: Real,
     /// Step statistics.
     pub stats: StepStats,
-    /// Positions [m].
-    pub pos: Vec<[Real; 2]>,
-    /// Velocities [m/s].
-    pub vel: Vec<[Real; 2]>,
-    /// Densities [kg/m^3].
-    pub rho: Vec<Real>,
-    /// Pressures [Pa].
-    pub p: Vec<Real>,
-    /// Masses [kg/m].
-    pub mass: Vec<Real>,
-    /// Ids.
-    pub id: Vec<u32>,
-    /// Eddy viscosity [m^2/s].
-    pub nu_t: Vec<Real>,
-    /// k [m^2/s^2].
-    pub k: Vec<Real>,
-    /// epsilon [m^2/s^3].
-    pub eps: Vec<Real>,
-    /// Roles.
-    pub kind: Vec<Kind>,
+    /// The real particles (no images).
+    pub particles: Particles,
     /// Open boundaries.
     pub open: OpenState,
 }

@@ -9,7 +9,7 @@
 use std::path::Path;
 
 use anyhow::{bail, Context, Result};
-use sph_core::{Kind, OpenState, SolverState, StepStats};
+use sph_core::{Kind, OpenState, ParticleInit, Particles, SolverState, StepStats, Vec2};
 
 const MAGIC: &[u8; 8] = b"SPHCKPT2";
 
@@ -104,15 +104,55 @@ impl In<'_> {
     }
 }
 
-fn pairs(v: &[[f64; 2]]) -> Vec<f64> {
-    v.iter().flatten().copied().collect()
+fn pairs(v: &[Vec2]) -> Vec<f64> {
+    v.iter().flat_map(|x| [x.x, x.y]).collect()
 }
 
-fn unpairs(v: Vec<f64>) -> Result<Vec<[f64; 2]>> {
+fn unpairs(v: Vec<f64>) -> Result<Vec<Vec2>> {
     if v.len() % 2 != 0 {
         bail!("odd vector length");
     }
-    Ok(v.chunks(2).map(|c| [c[0], c[1]]).collect())
+    Ok(v.chunks(2).map(|c| Vec2::new(c[0], c[1])).collect())
+}
+
+/// The real particles from their columns (all of length n).
+#[allow(clippy::too_many_arguments)]
+fn particles_from(
+    pos: Vec<Vec2>,
+    vel: Vec<Vec2>,
+    [rho, p, mass, nu_t, k, eps]: [Vec<f64>; 6],
+    id: Vec<u32>,
+    kind: Vec<Kind>,
+) -> Result<Particles> {
+    let n = pos.len();
+    let lengths = [
+        vel.len(),
+        rho.len(),
+        p.len(),
+        mass.len(),
+        nu_t.len(),
+        k.len(),
+        eps.len(),
+        id.len(),
+        kind.len(),
+    ];
+    if lengths.iter().any(|&l| l != n) {
+        bail!("particle arrays of different lengths");
+    }
+    let mut out = Particles::default();
+    for i in 0..n {
+        let init = ParticleInit {
+            pos: pos[i],
+            vel: vel[i],
+            rho: rho[i],
+            mass: mass[i],
+        };
+        out.push_real_kind(init, id[i], p[i], kind[i]);
+    }
+    out.nu_t = nu_t;
+    out.k = k;
+    out.eps = eps;
+    Ok(out)
 }
 
 impl RunCheckpoint {
@@ -144,15 +184,16 @@ impl RunCheckpoint {
         }
         o.f64(st.dt_min);
         o.f64(st.dt_max);
-        o.f64s(&pairs(&s.pos));
-        o.f64s(&pairs(&s.vel));
-        for v in [&s.rho, &s.p, &s.mass, &s.nu_t, &s.k, &s.eps] {
+        let p = &s.particles;
+        o.f64s(&pairs(&p.pos));
+        o.f64s(&pairs(&p.vel));
+        for v in [&p.rho, &p.p, &p.mass, &p.nu_t, &p.k, &p.eps] {
             o.f64s(v);
         }
-        o.u64(s.id.len() as u64);
-        s.id.iter().for_each(|&i| o.u64(i as u64));
-        o.u64(s.kind.len() as u64);
-        o.0.extend(s.kind.iter().map(|k| k.code()));
+        o.u64(p.id.len() as u64);
+        p.id.iter().for_each(|&i| o.u64(i as u64));
+        o.u64(p.kind.len() as u64);
+        o.0.extend(p.kind.iter().map(|k| k.code()));
         let op = &s.open;
         o.f64(op.last_column_x);
         o.u64(op.next_id as u64);
@@ -204,7 +245,7 @@ impl RunCheckpoint {
         };
         let pos = unpairs(i.f64s()?)?;
         let vel = unpairs(i.f64s()?)?;
-        let (rho, p, mass, nu_t, k, eps) = (i.f64s()?, i.f64s()?, i.f64s()?, i.f64s()?, i.f64s()?, i.f64s()?);
+        let columns = [i.f64s()?, i.f64s()?, i.f64s()?, i.f64s()?, i.f64s()?, i.f64s()?];
         let n_id = i.len()?;
         let id = (0..n_id)
             .map(|_| i.u64().map(|v| v as u32))
@@ -225,6 +266,7 @@ impl RunCheckpoint {
         if i.at != body.len() {
             bail!("trailing bytes");
         }
+        let particles = particles_from(pos, vel, columns, id, kind)?;
         Ok(Self {
             case_digest,
             build_digest,
@@ -237,16 +279,7 @@ impl RunCheckpoint {
             solver: SolverState {
                 time,
                 stats,
-                pos,
-                vel,
-                rho,
-                p,
-                mass,
-                id,
-                nu_t,
-                k,
-                eps,
-                kind,
+                particles,
                 open: OpenState {
                     last_column_x,
                     next_id,
@@ -305,16 +338,21 @@ mod tests {
                     created: 5,
                     removed: 4,
                 },
-                pos: vec![[0.1, 0.2], [0.3, f64::MIN_POSITIVE]],
-                vel: vec![[1.0, -1.0], [0.0, 1e-300]],
-                rho: vec![1000.0, 1000.5],
-                p: vec![0.0, 450.0],
-                mass: vec![0.1, 0.1],
-                id: vec![3, u32::MAX],
-                nu_t: vec![0.0, 1e-5],
-                k: vec![0.0, 0.0],
-                eps: vec![0.0, 0.0],
-                kind: vec![Kind::Fluid, Kind::Outflow],
+                particles: particles_from(
+                    vec![Vec2::new(0.1, 0.2), Vec2::new(0.3, f64::MIN_POSITIVE)],
+                    vec![Vec2::new(1.0, -1.0), Vec2::new(0.0, 1e-300)],
+                    [
+                        vec![1000.0, 1000.5],
+                        vec![0.0, 450.0],
+                        vec![0.1, 0.1],
+                        vec![0.0, 1e-5],
+                        vec![0.0, 0.0],
+                        vec![0.0, 0.0],
+                    ],
+                    vec![3, u32::MAX],
+                    vec![Kind::Fluid, Kind::Outflow],
+                )
+                .unwrap(),
                 open: OpenState {
                     last_column_x: -0.01,
                     next_id: 9,

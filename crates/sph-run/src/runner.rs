@@ -157,15 +157,15 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
     let mut checkpoint_written = resumed.is_some();
     for k in first_frame..=n_frames {
         let start = Instant::now();
+        // Every frame starts a neighbour epoch (set-up has just started the
+        // first): a checkpoint taken here holds all the state the run
+        // carries on with.
         let result = if k > 0 {
             let target = (k as f64 * case.output.interval).min(case.time.end);
-            sim.advance_to(target)
+            sim.advance_to(target).and_then(|steps| sim.new_epoch().map(|_| steps))
         } else {
             Ok(0)
         };
-        // Every frame starts a neighbour epoch: a checkpoint taken here
-        // holds all the state the run carries on with.
-        let result = result.and_then(|steps| sim.new_epoch().map(|_| steps));
         loop_time += start.elapsed();
         match result {
             Ok(steps) => particle_steps += steps as f64 * sim.n_fluid() as f64,
