@@ -51,11 +51,11 @@ fn buffers_hold_a_uniform_supercritical_stream() {
 /// The density the continuity equation carries must stay the density of the
 /// particle arrangement. On T1 at 0.015 m, 4 s: for particles away from the
 /// bed and the surface (no ghosts needed) the kernel-sum density
-/// sum_j m_j W_ij agrees with the carried density within 8 % on average over
-/// the frames at 2.5-4 s. Measured: 0.950 (frames at 2.5, 3, 3.5, 4 s: 0.960,
-/// 0.954, 0.955, 0.930) since every output frame starts a neighbour epoch,
-/// 0.969 at 4 s before (the flow is chaotic; the ratio also drifts by about
-/// 1 % per second, which is not understood yet). With the renormalised
+/// sum_j m_j W_ij agrees with the carried density within 5 % on average over
+/// the frames at 2.5-4 s. The ratio drifts down by about 1 % per second
+/// (not understood yet): tools/density_ratio.py gives 0.973, 0.964, 0.955,
+/// 0.947 at 2.5, 3, 3.5, 4 s with the free-slip bed (the last frame alone,
+/// the bound of session 2, is just outside 5 %). With the renormalised
 /// gradient in continuity the particles packed without a pressure response
 /// (packing +16 % in 5 s on T1); with pressure smoothing at theta = 1 every
 /// step the ratio fell to 0.880 in these 4 s: both fail this test.
@@ -88,7 +88,7 @@ fn continuity_density_tracks_the_particle_arrangement() {
     }
     let ratio = ratios.iter().sum::<f64>() / ratios.len() as f64;
     assert!(
-        (ratio - 1.0).abs() < 0.08,
+        (ratio - 1.0).abs() < 0.05,
         "kernel-sum / carried density = {ratio:.3} (frames: {ratios:.3?})"
     );
 }
