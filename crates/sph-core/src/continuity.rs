@@ -3,8 +3,9 @@
 
 use crate::math::{Real, Vec2};
 
-/// Contribution of neighbour j to Drho_i/Dt [kg/m^3/s].
-/// `grad_corrected` is L_i gradW_ij.
+/// Contribution of neighbour j to Drho_i/Dt [kg/m^3/s] with the gradient
+/// `grad` (plain gradW_ij, or L_i gradW_ij; the fused pass applies L_i once
+/// per particle instead, see `rates`).
 #[inline]
 pub fn density_rate(mass_j: Real, vel_ij: Vec2, grad_corrected: Vec2) -> Real {
     mass_j * vel_ij.dot(&grad_corrected)

@@ -20,48 +20,22 @@ pub fn pressure_acceleration(mass_j: Real, p_over_rho2_i: Real, p_over_rho2_j: R
     -mass_j * (p_over_rho2_i + p_over_rho2_j) * grad
 }
 
-/// Laminar viscous acceleration of i due to j [m/s^2] in the form of Morris,
-/// Fox & Zhu (1997), second-order accurate for the Laplacian:
-/// m_j (mu_i + mu_j)/(rho_i rho_j) (r_ij . gradW_ij)/(r_ij^2 + 0.01 h^2) v_ij,
-/// with mu = rho nu. `f` is the kernel gradient factor (gradW = f r).
+/// Viscous acceleration of i due to j [m/s^2] (Morris et al. 1997 with the
+/// eddy viscosity of paper Eq. 1):
+/// V_j (mu_i + mu_j) / rho_i F_ij r^2 / (r^2 + eta^2) v_ij, with mu = rho
+/// (nu + nu_T) the dynamic viscosity, V_j = m_j / rho_j, and F the kernel's
+/// gradient factor (gradW = F r, F < 0). `mu_sum` is mu_i + mu_j.
 #[inline]
-#[allow(clippy::too_many_arguments)]
-pub fn laminar_viscous_acceleration(
-    mass_j: Real,
-    nu: Real,
-    rho_i: Real,
-    rho_j: Real,
+pub fn viscous_acceleration(
+    vol_j: Real,
+    mu_sum: Real,
+    inv_rho_i: Real,
     r_sq: Real,
     f: Real,
     eta_sq: Real,
     vel_ij: Vec2,
 ) -> Vec2 {
-    eddy_viscous_acceleration(mass_j, nu, nu, rho_i, rho_j, r_sq, f, eta_sq, vel_ij)
-}
-
-/// Viscous acceleration with a viscosity that varies from particle to
-/// particle (laminar plus eddy, nu = nu_L + nu_T) [m^2/s]: the Morris form
-/// m_j (mu_i + mu_j)/(rho_i rho_j) (r_ij . gradW_ij)/(r_ij^2 + 0.01 h^2) v_ij
-/// with mu = rho nu. It is the SPH divergence of the turbulent stress
-/// T = 2 mu_T S of paper Eq. 1 for a divergence-free velocity field,
-/// symmetric in i and j (momentum is conserved), and it reads a wall ghost
-/// through its source's eddy viscosity and its no-slip velocity alone, with
-/// no need to reflect a stress tensor.
-#[inline]
-#[allow(clippy::too_many_arguments)]
-pub fn eddy_viscous_acceleration(
-    mass_j: Real,
-    nu_i: Real,
-    nu_j: Real,
-    rho_i: Real,
-    rho_j: Real,
-    r_sq: Real,
-    f: Real,
-    eta_sq: Real,
-    vel_ij: Vec2,
-) -> Vec2 {
-    let coeff = mass_j * (rho_i * nu_i + rho_j * nu_j) / (rho_i * rho_j) * f * r_sq / (r_sq + eta_sq);
-    coeff * vel_ij
+    (vol_j * mu_sum * inv_rho_i * f * r_sq / (r_sq + eta_sq)) * vel_ij
 }
 
 /// Monaghan (1992) artificial viscosity, active only for approaching pairs:
@@ -79,10 +53,10 @@ pub fn artificial_viscous_acceleration(
     eta_sq: Real,
     grad: Vec2,
 ) -> Vec2 {
-    let vr = vel_ij.dot(&rij);
-    if vr >= 0.0 {
-        return Vec2::zeros();
-    }
-    let pi = -alpha_c0_h * vr / (r_sq + eta_sq) * 2.0 / (rho_i + rho_j);
+    // Branch-free (whether a pair approaches is a coin toss the branch
+    // predictor loses) and one division:
+    // Pi_ij = -2 alpha c0 h min(v.r, 0) / ((r^2 + eta^2)(rho_i + rho_j)).
+    let vr = vel_ij.dot(&rij).min(0.0);
+    let pi = -2.0 * alpha_c0_h * vr / ((r_sq + eta_sq) * (rho_i + rho_j));
     -mass_j * pi * grad
 }

@@ -1,46 +1,87 @@
 //! The fused interaction pass of one stage: pressure and viscous
-//! accelerations, density rate, and the Shepard-averaged velocity for XSPH.
+//! accelerations, density rate, the Shepard-averaged velocity for XSPH, and
+//! (where a scene uses them) the moment matrix of the gradient
+//! renormalisation and the velocity gradient of the turbulence models.
 //!
-//! The pair loop is monomorphised over the terms a scene uses (viscosity
-//! mode; artificial viscosity, renormalised continuity, shifting's
-//! concentration gradient and density diffusion as bits of `TERMS`), so a
-//! term that is off is not even a branch in the loop.
+//! The pair loop reads one packed record per neighbour ([`PairData`]: the
+//! divisions p/rho^2, m/rho and rho nu done once per particle, not once per
+//! pair) and is monomorphised over the terms a scene uses (bits of `TERMS`),
+//! so a term that is off is not even a branch in the loop.
+//!
+//! Sums that need the renormalisation L_i = M_i^-1 of particle i are
+//! accumulated unrenormalised and corrected once at the end, because L_i
+//! does not depend on the neighbour: sum_j m_j v_ij . (L_i gradW_ij) =
+//! L_i : B_i with B_i = sum_j m_j v_ij gradW_ij^T, and the velocity gradient
+//! sum_j V_j (v_j - v_i) (L_i gradW_ij)^T = A_i L_i^T. One neighbour loop
+//! therefore serves continuity, momentum and the turbulence models.
 
 use rayon::prelude::*;
 
 use crate::continuity::density_rate;
 use crate::kernel::WendlandC2;
 use crate::math::{Mat2, Real, Vec2};
-use crate::momentum::{
-    artificial_viscous_acceleration, eddy_viscous_acceleration, laminar_viscous_acceleration, pressure_acceleration,
-};
+use crate::momentum::{artificial_viscous_acceleration, pressure_acceleration, viscous_acceleration};
 use crate::neighbours::NeighbourList;
+use crate::particles::Particles;
+use crate::renormalise::correction_from_moment;
+use crate::velocity_gradient::VelocityGradient;
 use crate::xsph::ShepardSum;
+
+/// What the pair loop reads of one particle (real or image), packed so that
+/// a neighbour costs one gather of 96 bytes instead of one per field.
+#[derive(Debug, Clone, Copy, Default)]
+#[repr(C)]
+pub struct PairData {
+    /// Position [m].
+    pub pos: Vec2,
+    /// Velocity [m/s].
+    pub vel: Vec2,
+    /// Velocity for the viscous term and the velocity gradient [m/s]
+    /// (no-slip ghosts: -v).
+    pub vel_visc: Vec2,
+    /// Mass [kg/m].
+    pub mass: Real,
+    /// Volume m / rho [m^2/m].
+    pub vol: Real,
+    /// p / rho^2 [Pa m^6/kg^2].
+    pub p_over_rho2: Real,
+    /// Density [kg/m^3].
+    pub rho: Real,
+    /// Dynamic viscosity rho (nu + nu_T) [Pa s].
+    pub mu: Real,
+    /// Particle id (an image carries its source's id).
+    pub id: u32,
+}
+
+/// Fill `out` with the packed record of every particle (images included);
+/// `viscosity` is the laminar kinematic viscosity, to which nu_T is added.
+pub fn pack(particles: &Particles, viscosity: Real, out: &mut Vec<PairData>) {
+    let p = particles;
+    out.resize(p.len(), PairData::default());
+    out.par_iter_mut().enumerate().for_each(|(j, d)| {
+        let rho = p.rho[j];
+        *d = PairData {
+            pos: p.pos[j],
+            vel: p.vel[j],
+            vel_visc: p.vel_visc[j],
+            mass: p.mass[j],
+            vol: p.mass[j] / rho,
+            p_over_rho2: p.p[j] / (rho * rho),
+            rho,
+            mu: rho * (viscosity + p.nu_t[j]),
+            id: p.id[j],
+        };
+    });
+}
 
 /// Read-only inputs of a pass.
 pub struct PassInput<'a> {
-    /// Positions of all particles, images included [m].
-    pub pos: &'a [Vec2],
-    /// Velocities [m/s].
-    pub vel: &'a [Vec2],
-    /// Velocities for the viscous term [m/s] (no-slip ghosts: -v).
-    pub vel_visc: &'a [Vec2],
-    /// Densities [kg/m^3].
-    pub rho: &'a [Real],
-    /// Pressures [Pa].
-    pub p: &'a [Real],
-    /// Masses [kg/m].
-    pub mass: &'a [Real],
-    /// Eddy viscosities nu_T [m^2/s] (read only by scenes with turbulence).
-    pub nu_t: &'a [Real],
-    /// Particle ids (an image carries its source's id).
-    pub id: &'a [u32],
+    /// Packed particles, images included ([`pack`]).
+    pub data: &'a [PairData],
     /// Neighbour lists of the real particles.
     pub nl: &'a NeighbourList,
     /// Kernel.
     pub kernel: &'a WendlandC2,
-    /// Gradient corrections L_i of the real particles (empty if not used).
-    pub correction: &'a [Mat2],
 }
 
 /// Constant coefficients of the rate terms.
@@ -50,14 +91,13 @@ pub struct RateTerms {
     pub gravity: Vec2,
     /// Laminar kinematic viscosity [m^2/s] (0 and no eddy viscosity: term off).
     pub viscosity: Real,
-    /// Add the per-particle eddy viscosity nu_T to the laminar one.
+    /// Add the per-particle eddy viscosity nu_T to the laminar one, and
+    /// compute the velocity gradient the turbulence models read.
     pub eddy_viscosity: bool,
     /// alpha c0 h of the artificial viscosity [m^2/s] (0: term off).
     pub alpha_c0_h: Real,
     /// Use L_i gradW in the continuity equation.
     pub renormalise: bool,
-    /// Also sum the gradient of the particle concentration (for shifting).
-    pub shifting: bool,
     /// delta c0 h of the density diffusion [m^2/s] (0: term off).
     pub delta_c0_h: Real,
     /// rho0 g / c0^2 [kg/m^4]: the hydrostatic density gradient, which the
@@ -78,8 +118,15 @@ pub struct PassOutput<'a> {
     /// free surface, near 0 for a drop in the air.
     pub fluid_support: &'a mut [Real],
     /// Gradient of the particle concentration, sum_j V_j gradW_ij [1/m]
-    /// (written only when `RateTerms::shifting`).
+    /// (shifting reads it; its norm times h is the mixing length's surface
+    /// indicator).
     pub concentration_gradient: &'a mut [Vec2],
+    /// Gradient correction L_i (written only when the scene renormalises or
+    /// has an eddy viscosity, but always one entry per real particle).
+    pub correction: &'a mut [Mat2],
+    /// Renormalised velocity gradient (written only when the scene has an
+    /// eddy viscosity, but always one entry per real particle).
+    pub gradient: &'a mut [VelocityGradient],
 }
 
 /// Maxima over the real particles, for the time step and blow-up checks.
@@ -102,150 +149,306 @@ impl RateMaxima {
     }
 }
 
-/// Viscous term off.
-const NO_VISCOSITY: u8 = 0;
-/// Constant laminar viscosity.
-const LAMINAR: u8 = 1;
-/// Laminar plus per-particle eddy viscosity.
-const EDDY: u8 = 2;
-
 /// Optional terms of the pass, as bits of the `TERMS` parameter of [`run`].
-const ARTIFICIAL_VISCOSITY: u8 = 1;
+/// Laminar (and eddy) viscous stress.
+const VISCOUS: u8 = 1;
+/// Monaghan artificial viscosity.
+const ARTIFICIAL_VISCOSITY: u8 = 2;
 /// Renormalised gradient in continuity.
-const RENORMALISE: u8 = 2;
-/// Concentration gradient for shifting.
-const SHIFTING: u8 = 4;
+const RENORMALISE: u8 = 4;
 /// Density diffusion.
 const DENSITY_DIFFUSION: u8 = 8;
+/// Velocity gradient for the turbulence models.
+const VELOCITY_GRADIENT: u8 = 16;
 
 /// Run the pass for every real particle.
 pub fn compute_rates(input: &PassInput, terms: &RateTerms, out: PassOutput) -> RateMaxima {
-    let visc = if terms.eddy_viscosity {
-        EDDY
-    } else if terms.viscosity > 0.0 {
-        LAMINAR
-    } else {
-        NO_VISCOSITY
-    };
-    let flags = if terms.alpha_c0_h > 0.0 {
-        ARTIFICIAL_VISCOSITY
-    } else {
-        0
-    } | if terms.renormalise { RENORMALISE } else { 0 }
-        | if terms.shifting { SHIFTING } else { 0 }
-        | if terms.delta_c0_h > 0.0 { DENSITY_DIFFUSION } else { 0 };
+    let bit = |on: bool, b: u8| if on { b } else { 0 };
+    let flags = bit(terms.viscosity > 0.0 || terms.eddy_viscosity, VISCOUS)
+        | bit(terms.alpha_c0_h > 0.0, ARTIFICIAL_VISCOSITY)
+        | bit(terms.renormalise, RENORMALISE)
+        | bit(terms.delta_c0_h > 0.0, DENSITY_DIFFUSION)
+        | bit(terms.eddy_viscosity, VELOCITY_GRADIENT);
     macro_rules! with_flags {
-        ($v:ident: $($f:literal)*) => {
+        ($($f:literal)*) => {
             match flags {
-                $($f => run::<$v, $f>(input, terms, out),)*
+                $($f => run::<$f>(input, terms, out),)*
                 _ => unreachable!("term flags {flags}"),
             }
         };
     }
-    match visc {
-        NO_VISCOSITY => with_flags!(NO_VISCOSITY: 0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15),
-        LAMINAR => with_flags!(LAMINAR: 0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15),
-        EDDY => with_flags!(EDDY: 0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15),
-        _ => unreachable!("viscosity mode {visc}"),
-    }
+    with_flags!(0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31)
 }
 
-fn run<const VISC: u8, const TERMS: u8>(input: &PassInput, terms: &RateTerms, out: PassOutput) -> RateMaxima {
+fn run<const TERMS: u8>(input: &PassInput, terms: &RateTerms, out: PassOutput) -> RateMaxima {
+    let viscous = TERMS & VISCOUS != 0;
     let av = TERMS & ARTIFICIAL_VISCOSITY != 0;
     let renorm = TERMS & RENORMALISE != 0;
-    let shift = TERMS & SHIFTING != 0;
     let diffusion = TERMS & DENSITY_DIFFUSION != 0;
+    let gradient = TERMS & VELOCITY_GRADIENT != 0;
+    let moments = renorm || gradient;
     let k = input.kernel;
     let w0 = k.value(0.0);
     let eta_sq = 0.01 * k.h() * k.h();
     let visc_eta_sq = crate::momentum::VISCOUS_ETA_SQ * k.h() * k.h();
     let supp_sq = k.support_sq();
+    let data = input.data;
     out.acc
         .par_iter_mut()
         .zip(out.drho.par_iter_mut())
         .zip(out.smoothed_vel.par_iter_mut().zip(out.fluid_support.par_iter_mut()))
         .zip(out.concentration_gradient.par_iter_mut())
+        .zip(out.correction.par_iter_mut().zip(out.gradient.par_iter_mut()))
         .enumerate()
-        .map(|(i, (((acc_out, drho_out), (sm_out, support_out)), grad_c_out))| {
-            let xi = input.pos[i];
-            let vi = input.vel[i];
-            let rho_i = input.rho[i];
-            let pr_i = input.p[i] / (rho_i * rho_i);
-            let li = if renorm { input.correction[i] } else { Mat2::identity() };
-            let nu_i = if VISC == EDDY {
-                terms.viscosity + input.nu_t[i]
-            } else {
-                terms.viscosity
-            };
-            let mut acc = terms.gravity;
-            let mut drho = 0.0;
-            let mut shepard = ShepardSum::with_self(input.mass[i] / rho_i, w0, vi);
-            let id_i = input.id[i];
-            let mut support = 0.0;
-            let mut grad_c = Vec2::zeros();
-            for &j in input.nl.of(i) {
-                let j = j as usize;
-                let rij = xi - input.pos[j];
-                let r_sq = rij.norm_squared();
-                if r_sq >= supp_sq {
-                    continue;
+        .map(
+            |(i, ((((acc_out, drho_out), (sm_out, support_out)), grad_c_out), (l_out, g_out)))| {
+                let di = &data[i];
+                let (xi, vi, rho_i) = (di.pos, di.vel, di.rho);
+                let inv_rho_i = 1.0 / rho_i;
+                let mut acc = terms.gravity;
+                let mut drho = 0.0;
+                let mut b = Mat2::zeros();
+                let mut m = Mat2::zeros();
+                let mut a = Mat2::zeros();
+                let mut shepard = ShepardSum::with_self(di.vol, w0, vi);
+                let mut support = 0.0;
+                let mut grad_c = Vec2::zeros();
+                for &j in input.nl.of(i) {
+                    let dj = &data[j as usize];
+                    let rij = xi - dj.pos;
+                    let r_sq = rij.norm_squared();
+                    // (Skipping the skin's pairs beyond the support costs a
+                    // mispredicted branch one time in six, but measured cheaper
+                    // than running every term on them with W = F = 0.)
+                    if r_sq >= supp_sq {
+                        continue;
+                    }
+                    let (w, f) = k.value_and_gradient_factor(r_sq);
+                    let grad = rij * f;
+                    let vij = vi - dj.vel;
+                    acc += pressure_acceleration(dj.mass, di.p_over_rho2, dj.p_over_rho2, grad);
+                    if viscous {
+                        let vij_visc = vi - dj.vel_visc;
+                        acc += viscous_acceleration(dj.vol, di.mu + dj.mu, inv_rho_i, r_sq, f, visc_eta_sq, vij_visc);
+                    }
+                    if av {
+                        acc += artificial_viscous_acceleration(
+                            dj.mass,
+                            terms.alpha_c0_h,
+                            rho_i,
+                            dj.rho,
+                            vij,
+                            rij,
+                            r_sq,
+                            eta_sq,
+                            grad,
+                        );
+                    }
+                    if renorm {
+                        b += (dj.mass * vij) * grad.transpose();
+                    } else {
+                        drho += density_rate(dj.mass, vij, grad);
+                    }
+                    if moments {
+                        // M_i = sum_j V_j gradW_ij (x_j - x_i)^T = -sum_j V_j F r r^T.
+                        m -= (dj.vol * f) * (rij * rij.transpose());
+                    }
+                    if gradient {
+                        a += (dj.vol * (dj.vel_visc - di.vel_visc)) * grad.transpose();
+                    }
+                    if diffusion {
+                        // Density diffusion of the departure from hydrostatic
+                        // density (delta-SPH with the hydrostatic part taken
+                        // out, so still water and a free surface are left alone).
+                        let psi = (rho_i - dj.rho) - terms.hydrostatic_density_gradient.dot(&rij);
+                        drho += 2.0 * terms.delta_c0_h * psi * f * r_sq / (r_sq + eta_sq) * dj.vol;
+                    }
+                    shepard.add(dj.vol, w, dj.vel);
+                    grad_c += grad * dj.vol;
+                    if dj.id != di.id {
+                        support += dj.vol * w;
+                    }
                 }
-                let (w, f) = k.value_and_gradient_factor(r_sq);
-                let grad = rij * f;
-                let mj = input.mass[j];
-                let rho_j = input.rho[j];
-                let vj = input.vel[j];
-                let vij = vi - vj;
-                acc += pressure_acceleration(mj, pr_i, input.p[j] / (rho_j * rho_j), grad);
-                if VISC == LAMINAR {
-                    let vij_visc = vi - input.vel_visc[j];
-                    acc +=
-                        laminar_viscous_acceleration(mj, terms.viscosity, rho_i, rho_j, r_sq, f, visc_eta_sq, vij_visc);
-                } else if VISC == EDDY {
-                    let vij_visc = vi - input.vel_visc[j];
-                    let nu_j = terms.viscosity + input.nu_t[j];
-                    acc += eddy_viscous_acceleration(mj, nu_i, nu_j, rho_i, rho_j, r_sq, f, visc_eta_sq, vij_visc);
+                if moments {
+                    let l = correction_from_moment(m);
+                    if renorm {
+                        drho += l.component_mul(&b).sum();
+                    }
+                    *l_out = l;
+                    if gradient {
+                        *g_out = VelocityGradient {
+                            gradient: a * l.transpose(),
+                            unity_gradient: grad_c.norm(),
+                        };
+                    }
                 }
-                if av {
-                    acc += artificial_viscous_acceleration(
-                        mj,
-                        terms.alpha_c0_h,
-                        rho_i,
-                        rho_j,
-                        vij,
-                        rij,
-                        r_sq,
-                        eta_sq,
-                        grad,
-                    );
-                }
-                drho += density_rate(mj, vij, if renorm { li * grad } else { grad });
-                if diffusion {
-                    // Density diffusion of the departure from hydrostatic
-                    // density (delta-SPH with the hydrostatic part taken
-                    // out, so still water and a free surface are left alone).
-                    let psi = (rho_i - rho_j) - terms.hydrostatic_density_gradient.dot(&rij);
-                    drho += 2.0 * terms.delta_c0_h * psi * f * r_sq / (r_sq + eta_sq) * mj / rho_j;
-                }
-                shepard.add(mj / rho_j, w, vj);
-                if shift {
-                    grad_c += grad * (mj / rho_j);
-                }
-                if input.id[j] != id_i {
-                    support += mj / rho_j * w;
-                }
-            }
-            *acc_out = acc;
-            *drho_out = drho;
-            *sm_out = shepard.average();
-            *support_out = support;
-            if shift {
+                *acc_out = acc;
+                *drho_out = drho;
+                *sm_out = shepard.average();
+                *support_out = support;
                 *grad_c_out = grad_c;
-            }
-            RateMaxima {
-                speed: vi.norm(),
-                acc: acc.norm(),
-            }
-        })
+                RateMaxima {
+                    speed: vi.norm(),
+                    acc: acc.norm(),
+                }
+            },
+        )
         .reduce(RateMaxima::default, RateMaxima::merge)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::neighbours::CellGrid;
+    use crate::particles::ParticleInit;
+    use crate::renormalise::correction_matrices;
+    use crate::velocity_gradient::reference::{velocity_gradients, GradientInput};
+
+    /// A disordered patch of fluid in the linear velocity field v = G x.
+    fn patch(g: Mat2) -> (Particles, WendlandC2, NeighbourList) {
+        let dx = 0.01;
+        let kernel = WendlandC2::new(1.5 * dx);
+        let mut seed = 777u64;
+        let mut rnd = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+        };
+        let mut particles = Particles::default();
+        for i in 0..24 {
+            for j in 0..24 {
+                let pos = Vec2::new((i as f64 + 0.4 * rnd()) * dx, (j as f64 + 0.4 * rnd()) * dx);
+                let init = ParticleInit {
+                    pos,
+                    vel: g * pos,
+                    rho: 1000.0,
+                    mass: 1000.0 * dx * dx,
+                };
+                particles.push_real(init, (i * 24 + j) as u32, 0.0);
+            }
+        }
+        particles.vel_visc = particles.vel.clone();
+        let mut grid = CellGrid::default();
+        grid.build(&particles.pos, kernel.support()).unwrap();
+        let mut nl = NeighbourList::default();
+        nl.build(&grid, &particles.pos, particles.len(), kernel.support(), 40);
+        (particles, kernel, nl)
+    }
+
+    struct Outputs {
+        drho: Vec<Real>,
+        correction: Vec<Mat2>,
+        gradient: Vec<VelocityGradient>,
+    }
+
+    fn pass(particles: &Particles, kernel: &WendlandC2, nl: &NeighbourList, renormalise: bool) -> Outputs {
+        let n = particles.len();
+        let mut data = Vec::new();
+        pack(particles, 1e-6, &mut data);
+        let terms = RateTerms {
+            gravity: Vec2::zeros(),
+            viscosity: 1e-6,
+            eddy_viscosity: true,
+            alpha_c0_h: 0.0,
+            renormalise,
+            delta_c0_h: 0.0,
+            hydrostatic_density_gradient: Vec2::zeros(),
+        };
+        let (mut acc, mut drho, mut sm, mut support, mut grad_c) = (
+            vec![Vec2::zeros(); n],
+            vec![0.0; n],
+            vec![Vec2::zeros(); n],
+            vec![0.0; n],
+            vec![Vec2::zeros(); n],
+        );
+        let mut correction = vec![Mat2::zeros(); n];
+        let mut gradient = vec![VelocityGradient::default(); n];
+        compute_rates(
+            &PassInput {
+                data: &data,
+                nl,
+                kernel,
+            },
+            &terms,
+            PassOutput {
+                acc: &mut acc,
+                drho: &mut drho,
+                smoothed_vel: &mut sm,
+                fluid_support: &mut support,
+                concentration_gradient: &mut grad_c,
+                correction: &mut correction,
+                gradient: &mut gradient,
+            },
+        );
+        Outputs {
+            drho,
+            correction,
+            gradient,
+        }
+    }
+
+    /// The fused pass gives the same L_i and velocity gradient as the
+    /// stand-alone loops (to round-off), the exact gradient of a linear
+    /// field where the support is full, and with renormalisation the exact
+    /// continuity rate -rho div v there, which the plain gradient misses.
+    #[test]
+    fn fused_pass_matches_stand_alone_loops_and_is_exact_for_linear_fields() {
+        let g = Mat2::new(0.3, -1.2, 0.7, 0.5);
+        let (particles, kernel, nl) = patch(g);
+        let n = particles.len();
+        let fused = pass(&particles, &kernel, &nl, true);
+        let plain = pass(&particles, &kernel, &nl, false);
+        let mut ref_grad = vec![VelocityGradient::default(); n];
+        let mut ref_l = vec![Mat2::zeros(); n];
+        let input = GradientInput {
+            pos: &particles.pos,
+            vel_visc: &particles.vel_visc,
+            rho: &particles.rho,
+            mass: &particles.mass,
+            nl: &nl,
+            kernel: &kernel,
+        };
+        velocity_gradients(&input, &mut ref_grad, &mut ref_l);
+        let mut l_alone = vec![Mat2::zeros(); n];
+        correction_matrices(
+            &particles.pos,
+            &particles.rho,
+            &particles.mass,
+            &nl,
+            &kernel,
+            &mut l_alone,
+        );
+        let div = g.trace();
+        let (mut interior, mut worst_plain) = (0, 0.0f64);
+        for i in 0..n {
+            assert!((fused.correction[i] - ref_l[i]).norm() <= 1e-12 * ref_l[i].norm());
+            assert!((fused.correction[i] - l_alone[i]).norm() <= 1e-12 * l_alone[i].norm());
+            let (a, b) = (fused.gradient[i], ref_grad[i]);
+            assert!(
+                (a.gradient - b.gradient).norm() <= 1e-12 * (1.0 + b.gradient.norm()),
+                "particle {i}"
+            );
+            assert!((a.unity_gradient - b.unity_gradient).abs() <= 1e-9 * (1.0 + b.unity_gradient));
+            let x = particles.pos[i];
+            if (0.04..0.19).contains(&x.x) && (0.04..0.19).contains(&x.y) {
+                interior += 1;
+                assert!(
+                    (a.gradient - g).norm() < 1e-9 * g.norm(),
+                    "particle {i}: {}",
+                    a.gradient
+                );
+                let exact = -1000.0 * div;
+                assert!(
+                    (fused.drho[i] - exact).abs() < 1e-9 * exact.abs(),
+                    "particle {i}: {}",
+                    fused.drho[i]
+                );
+                worst_plain = worst_plain.max((plain.drho[i] - exact).abs() / exact.abs());
+            }
+        }
+        assert!(interior > 150);
+        assert!(
+            worst_plain > 0.02,
+            "the plain rate is nearly exact too ({worst_plain}): the test has no teeth"
+        );
+    }
 }

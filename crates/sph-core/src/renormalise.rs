@@ -8,6 +8,7 @@
 //! smallest eigenvalue of M_i is at least [`MIN_EIGENVALUE`] (a particle with
 //! full support has M_i = I; one on a flat free surface about I/2).
 
+#[cfg(test)]
 use rayon::prelude::*;
 
 use crate::kernel::WendlandC2;
@@ -59,7 +60,9 @@ pub fn correction_from_moment(m: Mat2) -> Mat2 {
     }
 }
 
-/// Fill `out[i]` with L_i for the particles that have a neighbour list.
+/// Fill `out[i]` with L_i for the particles that have a neighbour list (the
+/// stand-alone loop; the step loop gets L_i from the fused pair pass).
+#[cfg(test)]
 pub fn correction_matrices(
     pos: &[Vec2],
     rho: &[Real],

@@ -25,18 +25,18 @@ use crate::buffers::OpenBoundaries;
 use crate::error::SphError;
 use crate::ghost_walls::{identity_map, GhostWalls};
 use crate::images::ImageSet;
-use crate::k_epsilon::{k_epsilon_rates, KEpsInput, KEpsRates};
+use crate::k_epsilon::{k_epsilon_rates, KEpsInput, KEpsRates, KEpsilon};
 use crate::kernel::WendlandC2;
 use crate::math::{Mat2, Real, Vec2};
+use crate::mixing_length::MixingLength;
 use crate::neighbours::{CellGrid, NeighbourList};
 use crate::particles::{Kind, Particles, PermuteScratch};
 use crate::pressure_smoothing::{blend, smoothed_pressure};
-use crate::rates::{compute_rates, PassInput, PassOutput, RateMaxima, RateTerms};
-use crate::renormalise::correction_matrices;
+use crate::rates::{compute_rates, pack, PairData, PassInput, PassOutput, RateMaxima, RateTerms};
 use crate::scene::Scene;
 use crate::state::SolverState;
 use crate::turbulence::Turbulence;
-use crate::velocity_gradient::{velocity_gradients, GradientInput, VelocityGradient};
+use crate::velocity_gradient::VelocityGradient;
 use crate::vorticity::vorticity;
 use crate::xsph::transport_velocity;
 
@@ -80,10 +80,11 @@ pub struct StepStats {
 pub struct PhaseTimes {
     /// Neighbour epochs: sorting, images, cell grid, lists (and buffer exchange).
     pub neighbours: f64,
-    /// Gradient passes before the interactions: correction matrices, velocity
-    /// gradients, eddy viscosity, k-epsilon rates.
-    pub gradients: f64,
-    /// The fused interaction pass (pressure, viscous, density rate, XSPH sums).
+    /// Turbulence around the pair pass: eddy viscosity, images' nu_T,
+    /// k-epsilon rates.
+    pub turbulence: f64,
+    /// The fused pair pass (packing its inputs; pressure, viscous, density
+    /// rate, XSPH sums, renormalisation and velocity gradient).
     pub interactions: f64,
     /// Pressure smoothing.
     pub smoothing: f64,
@@ -116,6 +117,7 @@ pub struct Simulation {
     fluid_support: Vec<Real>,
     concentration_gradient: Vec<Vec2>,
     correction: Vec<Mat2>,
+    pair_data: Vec<PairData>,
     scratch: Vec<Real>,
     open: OpenBoundaries,
     gradients: Vec<VelocityGradient>,
@@ -143,7 +145,6 @@ impl Simulation {
             eddy_viscosity: scene.turbulence.is_some(),
             alpha_c0_h: scene.artificial_viscosity * scene.eos.c0 * scene.h,
             renormalise: scene.renormalise,
-            shifting: scene.shifting > 0.0,
             delta_c0_h: scene.density_diffusion * scene.eos.c0 * scene.h,
             hydrostatic_density_gradient: scene.gravity * (scene.eos.rho0 / (scene.eos.c0 * scene.eos.c0)),
         };
@@ -186,6 +187,7 @@ impl Simulation {
             fluid_support: Vec::new(),
             concentration_gradient: Vec::new(),
             correction: Vec::new(),
+            pair_data: Vec::new(),
             scratch: Vec::new(),
             open,
             gradients: Vec::new(),
@@ -211,7 +213,12 @@ impl Simulation {
             scene,
         };
         sim.rebuild()?;
-        sim.rates()?;
+        sim.rates(true)?;
+        if matches!(sim.scene.turbulence, Some(Turbulence::MixingLength(_))) {
+            // The first pass had no nu_T yet: take the rates at t = 0 again
+            // with the nu_T of the state at t = 0.
+            sim.rates(true)?;
+        }
         Ok(sim)
     }
 
@@ -331,7 +338,7 @@ impl Simulation {
         let started = Instant::now();
         self.rebuild()?;
         self.phases.neighbours += started.elapsed().as_secs_f64();
-        self.rates()
+        self.rates(false)
     }
 
     /// Snapshot of the state carried from epoch to epoch; bitwise faithful
@@ -401,7 +408,7 @@ impl Simulation {
         }
         self.images.update(&mut self.particles, &eos, self.scene.gravity);
         self.phases.integration += started.elapsed().as_secs_f64();
-        self.rates()?;
+        self.rates(true)?;
 
         // Corrector with the half-step rates.
         let started = Instant::now();
@@ -463,7 +470,7 @@ impl Simulation {
             self.phases.neighbours += started.elapsed().as_secs_f64();
         }
         // Rates at t^{n+1}: the next predictor's, and the next time step's maxima.
-        self.rates()
+        self.rates(true)
     }
 
     /// A fluid particle with almost no fluid around it (a drop in the air,
@@ -549,38 +556,47 @@ impl Simulation {
         self.images.update(&mut self.particles, &eos, self.scene.gravity);
     }
 
-    /// Evaluate the rates of the current state into the scratch arrays.
-    fn rates(&mut self) -> Result<(), SphError> {
+    /// Evaluate the rates of the current state into the scratch arrays: one
+    /// fused pair pass ([`compute_rates`]), with the turbulence model around it.
+    ///
+    /// The mixing length's nu_T depends on the velocity gradient, which the
+    /// pass itself computes: the pass uses the nu_T of the previous
+    /// evaluation (half a time step old) and leaves the new one for the next,
+    /// instead of paying a second neighbour loop per stage. With
+    /// `update_eddy_viscosity` false (the recomputation at a new neighbour
+    /// epoch, at the same state as the evaluation before it) the lagged nu_T
+    /// is kept, so a run resumed from a checkpoint there carries on bitwise.
+    /// k-epsilon's nu_T comes from k and eps of the current state and is not
+    /// lagged.
+    fn rates(&mut self, update_eddy_viscosity: bool) -> Result<(), SphError> {
         let n = self.particles.n_real;
         self.acc.resize(n, Vec2::zeros());
         self.drho.resize(n, 0.0);
         self.smoothed_vel.resize(n, Vec2::zeros());
         self.fluid_support.resize(n, 0.0);
         self.concentration_gradient.resize(n, Vec2::zeros());
+        self.correction.resize(n, Mat2::identity());
+        self.gradients.resize(n, VelocityGradient::default());
         let started = Instant::now();
-        let p = &self.particles;
-        if self.scene.turbulence.is_some() {
-            // The gradient pass builds L_i too.
-            self.eddy_viscosity();
-        } else if self.scene.renormalise {
-            self.correction.resize(n, Mat2::identity());
-            correction_matrices(&p.pos, &p.rho, &p.mass, &self.nl, &self.kernel, &mut self.correction);
+        if let Some(turbulence) = self.scene.turbulence {
+            let p = &mut self.particles;
+            if let Turbulence::KEpsilon { model, .. } = turbulence {
+                p.nu_t[..n]
+                    .par_iter_mut()
+                    .zip(p.k[..n].par_iter().zip(p.eps[..n].par_iter()))
+                    .for_each(|(nu, (&k, &eps))| *nu = model.eddy_viscosity(k, eps));
+                self.nu_t_max = p.nu_t[..n].iter().copied().fold(0.0, Real::max);
+            }
+            self.images.update_turbulence(p);
         }
-        self.phases.gradients += started.elapsed().as_secs_f64();
+        self.phases.turbulence += started.elapsed().as_secs_f64();
+
         let started = Instant::now();
-        let p = &self.particles;
+        pack(&self.particles, self.scene.viscosity, &mut self.pair_data);
         let input = PassInput {
-            pos: &p.pos,
-            vel: &p.vel,
-            vel_visc: &p.vel_visc,
-            rho: &p.rho,
-            p: &p.p,
-            mass: &p.mass,
-            nu_t: &p.nu_t,
-            id: &p.id,
+            data: &self.pair_data,
             nl: &self.nl,
             kernel: &self.kernel,
-            correction: &self.correction,
         };
         self.maxima = compute_rates(
             &input,
@@ -591,76 +607,65 @@ impl Simulation {
                 smoothed_vel: &mut self.smoothed_vel,
                 fluid_support: &mut self.fluid_support,
                 concentration_gradient: &mut self.concentration_gradient,
+                correction: &mut self.correction,
+                gradient: &mut self.gradients,
             },
         );
         self.phases.interactions += started.elapsed().as_secs_f64();
         if !(self.maxima.speed.is_finite() && self.maxima.acc.is_finite()) {
             return Err(self.first_non_finite());
         }
+
+        let started = Instant::now();
+        match self.scene.turbulence {
+            Some(Turbulence::MixingLength(ml)) if update_eddy_viscosity => self.mixing_length(&ml),
+            Some(Turbulence::KEpsilon { model, .. }) => self.k_epsilon(&model),
+            _ => {}
+        }
+        self.phases.turbulence += started.elapsed().as_secs_f64();
         Ok(())
     }
 
-    /// nu_T of every real particle (and its images) from the scene's
-    /// turbulence model; with k-epsilon also the k and eps rates.
-    fn eddy_viscosity(&mut self) {
+    /// nu_T of every real particle from the velocity gradients of the pass
+    /// just done (used by the next pass).
+    fn mixing_length(&mut self, ml: &MixingLength) {
         let n = self.particles.n_real;
-        self.gradients.resize(n, VelocityGradient::default());
-        self.correction.resize(n, Mat2::identity());
+        let h = self.scene.h;
+        let (walls, gradients) = (&self.walls, &self.gradients);
+        let p = &mut self.particles;
+        p.nu_t[..n]
+            .par_iter_mut()
+            .zip(p.pos[..n].par_iter().zip(gradients.par_iter()))
+            .for_each(|(nu, (&x, g))| {
+                let wall = walls.signed_distance(x).map_or(Real::INFINITY, Real::abs);
+                *nu = ml.eddy_viscosity(wall, h * g.unity_gradient, g.strain_magnitude());
+            });
+        self.nu_t_max = p.nu_t[..n].iter().copied().fold(0.0, Real::max);
+    }
+
+    /// The k and eps rates from the strain of the pass just done.
+    fn k_epsilon(&mut self, model: &KEpsilon) {
+        let n = self.particles.n_real;
+        self.strain_sq.clear();
+        self.strain_sq
+            .extend(self.gradients[..n].iter().map(|g| g.strain_magnitude().powi(2)));
+        self.keps_rates.resize(n, KEpsRates::default());
         let p = &self.particles;
-        velocity_gradients(
-            &GradientInput {
+        k_epsilon_rates(
+            model,
+            &KEpsInput {
                 pos: &p.pos,
-                vel_visc: &p.vel_visc,
                 rho: &p.rho,
                 mass: &p.mass,
+                nu_t: &p.nu_t,
+                k: &p.k,
+                eps: &p.eps,
+                strain_sq: &self.strain_sq,
                 nl: &self.nl,
                 kernel: &self.kernel,
             },
-            &mut self.gradients,
-            &mut self.correction,
+            &mut self.keps_rates,
         );
-        let h = self.scene.h;
-        let turbulence = self.scene.turbulence.expect("called with a turbulence model");
-        let p = &mut self.particles;
-        let mut nu_max: Real = 0.0;
-        match turbulence {
-            Turbulence::MixingLength(ml) => {
-                for i in 0..n {
-                    let wall = self.walls.signed_distance(p.pos[i]).map_or(Real::INFINITY, Real::abs);
-                    let g = &self.gradients[i];
-                    p.nu_t[i] = ml.eddy_viscosity(wall, h * g.unity_gradient, g.strain_magnitude());
-                    nu_max = nu_max.max(p.nu_t[i]);
-                }
-                self.images.update_turbulence(p);
-            }
-            Turbulence::KEpsilon { model, .. } => {
-                self.strain_sq.resize(n, 0.0);
-                for i in 0..n {
-                    p.nu_t[i] = model.eddy_viscosity(p.k[i], p.eps[i]);
-                    self.strain_sq[i] = self.gradients[i].strain_magnitude().powi(2);
-                    nu_max = nu_max.max(p.nu_t[i]);
-                }
-                self.images.update_turbulence(p);
-                self.keps_rates.resize(n, KEpsRates::default());
-                let p = &self.particles;
-                k_epsilon_rates(
-                    &model,
-                    &KEpsInput {
-                        pos: &p.pos,
-                        rho: &p.rho,
-                        mass: &p.mass,
-                        nu_t: &p.nu_t,
-                        k: &p.k,
-                        eps: &p.eps,
-                        strain_sq: &self.strain_sq,
-                        nl: &self.nl,
-                        kernel: &self.kernel,
-                    },
-                    &mut self.keps_rates,
-                );
-            }
-        }
-        self.nu_t_max = nu_max;
     }
 
     fn first_non_finite(&self) -> SphError {

@@ -3,20 +3,16 @@
 //!
 //! G_i = sum_j V_j (v_j - v_i) (L_i gradW_ij)^T with the renormalised
 //! gradient, exact for a linear velocity field. It uses the viscous image
-//! velocity, so a no-slip wall shows its shear. The same pass returns the
-//! plain SPH gradient of the constant one, Gamma_i = sum_j V_j gradW_ij,
-//! which vanishes in the interior and grows near a free surface (the mixing
-//! length's damping reads it), and builds the correction L_i itself (one
-//! neighbour loop: G = A L^T with A the uncorrected sum), so the
-//! turbulence models get renormalised gradients whether or not continuity
-//! uses them, and a scene that renormalises both pays one loop for both.
+//! velocity, so a no-slip wall shows its shear. Alongside it comes the plain
+//! SPH gradient of the constant one, Gamma_i = sum_j V_j gradW_ij, which
+//! vanishes in the interior and grows near a free surface (the mixing
+//! length's damping reads it).
+//!
+//! The step loop gets both from the fused pair pass (`rates`, as A_i L_i^T
+//! with A_i the uncorrected sum); [`velocity_gradients`] here is the plain
+//! stand-alone loop, kept as the reference the fused pass is tested against.
 
-use rayon::prelude::*;
-
-use crate::kernel::WendlandC2;
-use crate::math::{Mat2, Real, Vec2};
-use crate::neighbours::NeighbourList;
-use crate::renormalise::correction_from_moment;
+use crate::math::{Mat2, Real};
 
 /// Velocity gradient of one particle.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -49,54 +45,66 @@ impl VelocityGradient {
     }
 }
 
-/// Inputs of the pass.
-pub struct GradientInput<'a> {
-    /// Positions [m], images included.
-    pub pos: &'a [Vec2],
-    /// Viscous velocities [m/s] (images: the no-slip ghost velocity).
-    pub vel_visc: &'a [Vec2],
-    /// Densities [kg/m^3].
-    pub rho: &'a [Real],
-    /// Masses [kg/m].
-    pub mass: &'a [Real],
-    /// Neighbour lists.
-    pub nl: &'a NeighbourList,
-    /// Kernel.
-    pub kernel: &'a WendlandC2,
-}
+/// The stand-alone loop, the reference of the fused pass's tests.
+#[cfg(test)]
+pub mod reference {
+    use rayon::prelude::*;
 
-/// Fill `out[i]` and `correction[i]` (L_i) for every particle with a
-/// neighbour list.
-pub fn velocity_gradients(input: &GradientInput, out: &mut [VelocityGradient], correction: &mut [Mat2]) {
-    let k = input.kernel;
-    out.par_iter_mut()
-        .zip(correction.par_iter_mut())
-        .enumerate()
-        .for_each(|(i, (o, l_out))| {
-            let (xi, vi) = (input.pos[i], input.vel_visc[i]);
-            let mut a = Mat2::zeros();
-            let mut m = Mat2::zeros();
-            let mut unity = Vec2::zeros();
-            for &j in input.nl.of(i) {
-                let j = j as usize;
-                let r = xi - input.pos[j];
-                let r_sq = r.norm_squared();
-                if r_sq >= k.support_sq() {
-                    continue;
+    use super::VelocityGradient;
+    use crate::kernel::WendlandC2;
+    use crate::math::{Mat2, Real, Vec2};
+    use crate::neighbours::NeighbourList;
+    use crate::renormalise::correction_from_moment;
+
+    /// Inputs of the stand-alone pass.
+    pub struct GradientInput<'a> {
+        /// Positions [m], images included.
+        pub pos: &'a [Vec2],
+        /// Viscous velocities [m/s] (images: the no-slip ghost velocity).
+        pub vel_visc: &'a [Vec2],
+        /// Densities [kg/m^3].
+        pub rho: &'a [Real],
+        /// Masses [kg/m].
+        pub mass: &'a [Real],
+        /// Neighbour lists.
+        pub nl: &'a NeighbourList,
+        /// Kernel.
+        pub kernel: &'a WendlandC2,
+    }
+
+    /// Reference loop: fill `out[i]` and `correction[i]` (L_i) for every particle with a
+    /// neighbour list.
+    pub fn velocity_gradients(input: &GradientInput, out: &mut [VelocityGradient], correction: &mut [Mat2]) {
+        let k = input.kernel;
+        out.par_iter_mut()
+            .zip(correction.par_iter_mut())
+            .enumerate()
+            .for_each(|(i, (o, l_out))| {
+                let (xi, vi) = (input.pos[i], input.vel_visc[i]);
+                let mut a = Mat2::zeros();
+                let mut m = Mat2::zeros();
+                let mut unity = Vec2::zeros();
+                for &j in input.nl.of(i) {
+                    let j = j as usize;
+                    let r = xi - input.pos[j];
+                    let r_sq = r.norm_squared();
+                    if r_sq >= k.support_sq() {
+                        continue;
+                    }
+                    let vol = input.mass[j] / input.rho[j];
+                    let f = k.gradient_factor(r_sq.sqrt());
+                    let grad = r * f;
+                    a += vol * (input.vel_visc[j] - vi) * grad.transpose();
+                    // M_i = sum_j V_j gradW_ij (x_j - x_i)^T, as in `renormalise`.
+                    m -= (vol * f) * (r * r.transpose());
+                    unity += vol * grad;
                 }
-                let vol = input.mass[j] / input.rho[j];
-                let f = k.gradient_factor(r_sq.sqrt());
-                let grad = r * f;
-                a += vol * (input.vel_visc[j] - vi) * grad.transpose();
-                // M_i = sum_j V_j gradW_ij (x_j - x_i)^T, as in `renormalise`.
-                m -= (vol * f) * (r * r.transpose());
-                unity += vol * grad;
-            }
-            let l = correction_from_moment(m);
-            *l_out = l;
-            *o = VelocityGradient {
-                gradient: a * l.transpose(),
-                unity_gradient: unity.norm(),
-            };
-        });
+                let l = correction_from_moment(m);
+                *l_out = l;
+                *o = VelocityGradient {
+                    gradient: a * l.transpose(),
+                    unity_gradient: unity.norm(),
+                };
+            });
+    }
 }

@@ -44,7 +44,7 @@ pub struct RunInfo {
     pub wall_contacts: u64,
     /// Density resets of spray particles (`numerics.spray_threshold`).
     pub spray_resets: u64,
-    /// Wall time per phase of the step loop [s]: neighbours, gradients,
+    /// Wall time per phase of the step loop [s]: neighbours, turbulence,
     /// interactions, smoothing, integration (see `sph_core::PhaseTimes`).
     pub phases: Vec<(String, f64)>,
     /// Particles created by the inflow layer.

@@ -251,7 +251,7 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
             let t = sim.phase_times();
             [
                 ("neighbours", t.neighbours),
-                ("gradients", t.gradients),
+                ("turbulence", t.turbulence),
                 ("interactions", t.interactions),
                 ("smoothing", t.smoothing),
                 ("integration", t.integration),
