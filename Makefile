@@ -23,7 +23,7 @@ SNAPSHOTS_T4 := 15,18,22,24
 SNAPSHOTS_T6 := 30,40,50,60,70,80
 SNAPSHOTS_DEFAULT := 10,20,30
 
-.PHONY: help build test demo validate bench lint clean reproduce-paper reproduce-paper-quick paper-runs paper-report
+.PHONY: help build test demo validate stability bench lint clean reproduce-paper reproduce-paper-quick paper-runs paper-report
 
 help:
 	@echo "make build     release build of the workspace"
@@ -31,6 +31,7 @@ help:
 	@echo "make demo      a short dam break, output in runs/demo"
 	@echo "make validate  validation ladder at three resolutions -> reports/validation/"
 	@echo "make bench     step-loop throughput (particle-steps/s), 1 and 2 threads -> reports/bench/bench.csv"
+	@echo "make stability stiff and extreme cases (cases/stability/matrix.toml) -> reports/stability.md"
 	@echo "make lint      cargo fmt --check and clippy -D warnings"
 	@echo "make reproduce-paper        all paper cases, probes, spectra, figures and reports/paper/REPORT.md"
 	@echo "                            (make -j2 runs two cases side by side; only what is out of date reruns)"
@@ -48,6 +49,9 @@ demo: build
 validate: build
 	$(RELEASE)/sph-validate $(VALIDATION_CASES) --runs runs/validation --summary reports/validation/summary.csv
 	$(RELEASE)/jump-chart validation reports/validation/summary.csv -o reports/validation
+
+stability: build
+	$(RELEASE)/sph-stability cases/stability/matrix.toml --runs runs/stability --report reports/stability.md
 
 bench: build
 	$(RELEASE)/sph-bench --csv reports/bench/bench.csv

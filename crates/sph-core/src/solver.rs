@@ -73,6 +73,9 @@ pub struct StepStats {
     pub created: u64,
     /// Particles removed by the outflow buffer.
     pub removed: u64,
+    /// Largest |rho / rho0 - 1| of a fluid particle seen so far, checked at
+    /// every neighbour epoch (every few steps) [-].
+    pub max_density_deviation: Real,
 }
 
 /// Wall time spent in each phase of the step loop [s], summed over the run.
@@ -209,6 +212,7 @@ impl Simulation {
                 spray_resets: 0,
                 created: 0,
                 removed: 0,
+                max_density_deviation: 0.0,
             },
             scene,
         };
@@ -788,7 +792,14 @@ impl Simulation {
     }
 
     /// Escapes, wall crossings and density outside the band.
-    fn check_state(&self) -> Result<(), SphError> {
+    fn check_state(&mut self) -> Result<(), SphError> {
+        let p = &self.particles;
+        let rho0 = self.scene.eos.rho0;
+        let deviation = (0..p.n_real)
+            .filter(|&i| p.kind[i] == Kind::Fluid)
+            .map(|i| (p.rho[i] / rho0 - 1.0).abs())
+            .fold(0.0, Real::max);
+        self.stats.max_density_deviation = self.stats.max_density_deviation.max(deviation);
         let p = &self.particles;
         let (lo, hi) = self.scene.bounds;
         let band = self.scene.density_band * self.scene.eos.rho0;

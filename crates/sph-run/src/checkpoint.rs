@@ -11,7 +11,9 @@ use std::path::Path;
 use anyhow::{bail, Context, Result};
 use sph_core::{Kind, OpenState, ParticleInit, Particles, SolverState, StepStats, Vec2};
 
-const MAGIC: &[u8; 8] = b"SPHCKPT2";
+const MAGIC: &[u8; 8] = b"SPHCKPT3";
+/// The previous format: the same without `max_density_deviation` (read as 0).
+const MAGIC_V2: &[u8; 8] = b"SPHCKPT2";
 
 /// File name of the checkpoint inside a run directory.
 pub const FILE: &str = "checkpoint.bin";
@@ -184,6 +186,7 @@ impl RunCheckpoint {
         }
         o.f64(st.dt_min);
         o.f64(st.dt_max);
+        o.f64(st.max_density_deviation);
         let p = &s.particles;
         o.f64s(&pairs(&p.pos));
         o.f64s(&pairs(&p.vel));
@@ -210,9 +213,10 @@ impl RunCheckpoint {
 
     /// Parse (None for the reason it is not a valid checkpoint).
     pub fn decode(bytes: &[u8]) -> Result<Self> {
-        if bytes.len() < MAGIC.len() + 8 || &bytes[..8] != MAGIC {
+        if bytes.len() < MAGIC.len() + 8 || (&bytes[..8] != MAGIC && &bytes[..8] != MAGIC_V2) {
             bail!("not a checkpoint (bad magic)");
         }
+        let v2 = &bytes[..8] == MAGIC_V2;
         let (body, tail) = bytes.split_at(bytes.len() - 8);
         if digest(body) != u64::from_le_bytes(tail.try_into()?) {
             bail!("checksum mismatch (truncated or damaged)");
@@ -242,6 +246,7 @@ impl RunCheckpoint {
             removed: u[6],
             dt_min: i.f64()?,
             dt_max: i.f64()?,
+            max_density_deviation: if v2 { 0.0 } else { i.f64()? },
         };
         let pos = unpairs(i.f64s()?)?;
         let vel = unpairs(i.f64s()?)?;
@@ -337,6 +342,7 @@ mod tests {
                     spray_resets: 2,
                     created: 5,
                     removed: 4,
+                    max_density_deviation: 0.0125,
                 },
                 particles: particles_from(
                     vec![Vec2::new(0.1, 0.2), Vec2::new(0.3, f64::MIN_POSITIVE)],

@@ -20,6 +20,7 @@ pub mod frames_reader;
 pub mod run_info;
 pub mod runner;
 pub mod scenes;
+pub mod stability;
 pub mod validation;
 pub mod vtk;
 

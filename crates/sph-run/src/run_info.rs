@@ -44,6 +44,8 @@ pub struct RunInfo {
     pub wall_contacts: u64,
     /// Density resets of spray particles (`numerics.spray_threshold`).
     pub spray_resets: u64,
+    /// Largest |rho / rho0 - 1| of a fluid particle, checked every neighbour epoch [-].
+    pub max_density_deviation: f64,
     /// Wall time per phase of the step loop [s]: neighbours, turbulence,
     /// interactions, smoothing, integration (see `sph_core::PhaseTimes`).
     pub phases: Vec<(String, f64)>,

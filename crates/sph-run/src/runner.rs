@@ -247,6 +247,7 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
         wall_pushes: stats.wall_pushes,
         wall_contacts: stats.wall_contacts,
         spray_resets: stats.spray_resets,
+        max_density_deviation: stats.max_density_deviation,
         phases: {
             let t = sim.phase_times();
             [
