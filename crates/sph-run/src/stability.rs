@@ -76,7 +76,16 @@ pub enum Outcome {
 impl Outcome {
     /// From the child's exit code and the last line of its stderr.
     pub fn from_exit(code: Option<i32>, last_line: &str) -> Self {
-        let line = last_line.trim().to_string();
+        // "error: T1: stopped: <diagnosis>; files in DIR are readable" -> the diagnosis.
+        let mut line = last_line.trim();
+        line = line.strip_prefix("error: ").unwrap_or(line);
+        if let Some(at) = line.find(": stopped: ") {
+            line = &line[at + ": stopped: ".len()..];
+        }
+        if let Some(at) = line.rfind("; files in ") {
+            line = &line[..at];
+        }
+        let line = line.to_string();
         match code {
             Some(0) => Outcome::Completed,
             Some(3) => Outcome::Stopped(line),
@@ -230,6 +239,11 @@ mod tests {
     fn outcome_from_exit_codes() {
         assert_eq!(Outcome::from_exit(Some(0), ""), Outcome::Completed);
         assert_eq!(Outcome::from_exit(Some(3), "x\n"), Outcome::Stopped("x".into()));
+        let line = "error: T1: stopped: density 1317.0 kg/m^3 of particle 194 is outside the band, t = 0.07 s; files in runs/x are readable";
+        assert_eq!(
+            Outcome::from_exit(Some(3), line),
+            Outcome::Stopped("density 1317.0 kg/m^3 of particle 194 is outside the band, t = 0.07 s".into())
+        );
         assert_eq!(Outcome::from_exit(Some(2), "bad"), Outcome::Refused("bad".into()));
         assert!(matches!(Outcome::from_exit(Some(101), "panicked"), Outcome::Crashed(_)));
         assert!(matches!(Outcome::from_exit(None, ""), Outcome::Crashed(_)));

@@ -29,35 +29,39 @@ struct Args {
     /// Only the cases whose name contains this.
     #[arg(long)]
     only: Option<String>,
+    /// Reuse the result of a case whose folder holds one for the same base
+    /// and overrides (`stability.json`), instead of running it again.
+    #[arg(long)]
+    reuse: bool,
     /// The `sph-run` binary (default: next to this one).
     #[arg(long)]
     sph_run: Option<PathBuf>,
 }
 
-fn run_one(sph_run: &Path, root: &Path, runs: &Path, case: &sph_run::stability::StabilityCase) -> Result<StabilityRow> {
+fn run_one(
+    sph_run: &Path,
+    root: &Path,
+    runs: &Path,
+    case: &sph_run::stability::StabilityCase,
+    reuse: bool,
+) -> Result<StabilityRow> {
     let out = runs.join(&case.name);
-    if out.exists() {
-        std::fs::remove_dir_all(&out).with_context(|| format!("{}: cannot clear", out.display()))?;
-    }
-    let mut cmd = Command::new(sph_run);
-    cmd.arg(root.join(&case.base))
-        .arg("--out")
-        .arg(&out)
-        .args(["--threads", "1", "-q", "--checkpoint-every", "0"]);
-    for s in &case.set {
-        cmd.arg("--set").arg(s);
-    }
-    let output = cmd
-        .output()
-        .with_context(|| format!("cannot start {}", sph_run.display()))?;
-    let stderr = String::from_utf8_lossy(&output.stderr);
-    let last = stderr.lines().rev().find(|l| !l.trim().is_empty()).unwrap_or("");
-    let outcome = Outcome::from_exit(output.status.code(), last);
+    let record = out.join("stability.json");
+    let key = format!("{} {}", case.base.display(), case.set.join(" "));
+    let previous = std::fs::read_to_string(&record)
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok());
+    let outcome = match previous {
+        Some(v) if reuse && v["key"] == key.as_str() => {
+            let code = v["exit_code"].as_i64().map(|c| c as i32);
+            Outcome::from_exit(code, v["last_line"].as_str().unwrap_or(""))
+        }
+        _ => run_child(sph_run, root, &out, case, &record, &key)?,
+    };
     let info = read_run_summary(&out.join("run.json")).ok();
     let case_file = sph_run::load_case(&root.join(&case.base), &case.set).ok();
     let rho0 = case_file.map_or(1000.0, |c| c.fluid.rho0);
-    let frames = out.join("frames.parquet");
-    let balance = frame_balance(&frames, rho0).ok();
+    let balance = frame_balance(&out.join("frames.parquet"), rho0).ok();
     eprintln!("{}: {:?}", case.name, outcome);
     Ok(StabilityRow {
         case: case.clone(),
@@ -66,6 +70,40 @@ fn run_one(sph_run: &Path, root: &Path, runs: &Path, case: &sph_run::stability::
         mass_change: balance.map(|b| b.0),
         density_drift: balance.map(|b| b.1),
     })
+}
+
+/// Run the case in a child process; record its exit in `record`.
+fn run_child(
+    sph_run: &Path,
+    root: &Path,
+    out: &Path,
+    case: &sph_run::stability::StabilityCase,
+    record: &Path,
+    key: &str,
+) -> Result<Outcome> {
+    if out.exists() {
+        std::fs::remove_dir_all(out).with_context(|| format!("{}: cannot clear", out.display()))?;
+    }
+    let mut cmd = Command::new(sph_run);
+    cmd.current_dir(root).arg(&case.base).arg("--out").arg(out).args([
+        "--threads",
+        "1",
+        "-q",
+        "--checkpoint-every",
+        "0",
+    ]);
+    for s in &case.set {
+        cmd.arg("--set").arg(s);
+    }
+    let output = cmd
+        .output()
+        .with_context(|| format!("cannot start {}", sph_run.display()))?;
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    let last = stderr.lines().rev().find(|l| !l.trim().is_empty()).unwrap_or("");
+    std::fs::create_dir_all(out).with_context(|| format!("{}: cannot create", out.display()))?;
+    let v = serde_json::json!({ "key": key, "exit_code": output.status.code(), "last_line": last });
+    sph_run::atomic::write(record, v.to_string().as_bytes())?;
+    Ok(Outcome::from_exit(output.status.code(), last))
 }
 
 fn main() -> Result<()> {
@@ -89,7 +127,7 @@ fn main() -> Result<()> {
             s.spawn(|| loop {
                 let k = next.fetch_add(1, Ordering::SeqCst);
                 let Some(case) = cases.get(k) else { break };
-                match run_one(&sph_run, &root, &args.runs, case) {
+                match run_one(&sph_run, &root, &args.runs, case, args.reuse) {
                     Ok(row) => rows.lock().unwrap()[k] = Some(row),
                     Err(e) => *failure.lock().unwrap() = Some(e),
                 }
