@@ -47,7 +47,16 @@ fn run_one(
 ) -> Result<StabilityRow> {
     let out = runs.join(&case.name);
     let record = out.join("stability.json");
-    let key = format!("{} {}", case.base.display(), case.set.join(" "));
+    // The key holds the base case's text too (by digest): a result is stale
+    // when the base case changed, not only when the overrides did.
+    let base_text = std::fs::read(root.join(&case.base)).unwrap_or_default();
+    let digest = {
+        use std::hash::{Hash, Hasher};
+        let mut h = std::collections::hash_map::DefaultHasher::new();
+        base_text.hash(&mut h);
+        h.finish()
+    };
+    let key = format!("{} {:016x} {}", case.base.display(), digest, case.set.join(" "));
     let previous = std::fs::read_to_string(&record)
         .ok()
         .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok());
