@@ -16,8 +16,10 @@
 //! `renormalise`, `xsph`, `pressure_smoothing`, `velocity_gradient`,
 //! `mixing_length`, `k_epsilon`, `turbulence`; boundaries: `images`,
 //! `ghost_walls`, `periodic`, `inflow`, `outflow`, `buffers`; the step
-//! loop: `neighbours`, `rates` (the fused pair pass), `timestep`, `solver`;
-//! `vorticity` for output.
+//! loop: `neighbours`, `rates` (the fused pair pass: one neighbour loop per
+//! stage gives the accelerations, the density rate, the XSPH average, the
+//! renormalisation matrix and the velocity gradient the turbulence models
+//! read), `timestep`, `solver`; `vorticity` for output.
 //!
 //! ```
 //! use sph_core::{LinearEos, ParticleInit, Periodic, Scene, Simulation, Vec2};
