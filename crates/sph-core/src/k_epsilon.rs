@@ -6,22 +6,34 @@
 //! with the production P_k = nu_T |S|^2 (|S|^2 = 2 S:S), the Shepard average
 //! <eps> = sum_j V_j eps_j W^_ij of the paper's sink, and the diffusion
 //!   D_phi = (1/sigma_phi) sum_j m_j 2 (nu_T,i + nu_T,j)/(rho_i + rho_j)
-//!           (phi_i - phi_j) F_ij r_ij^2 / (r_ij^2 + 0.01 h^2),
+//!           (phi_i - phi_j) F_ij r_ij^2 / (r_ij^2 + eta^2),
 //! where gradW_ij = F_ij r_ij. This is the paper's pair form written with
 //! the factor that makes it the Laplacian (the same as the laminar viscous
 //! term, checked by the Poiseuille rung); the extraction loses the sign
 //! inside the sum and the factor 2. The plain, symmetric kernel gradient is
-//! used so that diffusion conserves k and eps exactly.
+//! used so that diffusion conserves k and eps exactly; eta is the viscous
+//! term's (`momentum::VISCOUS_ETA_SQ`).
+//!
+//! The step loop sums D_k, D_eps and <eps> in the fused pair pass
+//! (`rates`) and turns them into rates with [`KEpsilon::rates`];
+//! [`k_epsilon_rates`] here is the stand-alone loop, kept as the reference
+//! the fused pass is tested against.
 //!
 //! Positivity: the sinks are integrated implicitly,
 //!   k^{n+1} = (k^n + dt (P_k + D_k)) / (1 + dt eps/k),
 //! and both fields are floored at small positive values.
 
+#[cfg(test)]
 use rayon::prelude::*;
 
+#[cfg(test)]
 use crate::kernel::WendlandC2;
-use crate::math::{Real, Vec2};
+use crate::math::Real;
+#[cfg(test)]
+use crate::math::Vec2;
+#[cfg(test)]
 use crate::neighbours::NeighbourList;
+use crate::rates::KEpsSums;
 
 /// Constants of the model.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -71,6 +83,18 @@ impl KEpsilon {
         (k, eps)
     }
 
+    /// The rates of one particle from its k, eps, nu_T, strain |S|^2 and
+    /// neighbour sums.
+    pub fn rates(&self, k: Real, eps: Real, nu_t: Real, strain_sq: Real, sums: &KEpsSums) -> KEpsRates {
+        let production = nu_t * strain_sq;
+        KEpsRates {
+            k_source: production + sums.diffusion_k / self.sigma_k,
+            k_sink: eps / k,
+            eps_source: self.c_eps1 * eps / k * production + sums.diffusion_eps / self.sigma_eps,
+            eps_sink: self.c_eps2 * sums.eps_average / k,
+        }
+    }
+
     /// One implicit-sink update of (k, eps) over `dt` from (k0, eps0).
     pub fn advance(&self, k0: Real, eps0: Real, rates: &KEpsRates, dt: Real) -> (Real, Real) {
         let k = ((k0 + dt * rates.k_source) / (1.0 + dt * rates.k_sink)).max(self.k_min);
@@ -92,7 +116,8 @@ pub struct KEpsRates {
     pub eps_sink: Real,
 }
 
-/// Inputs of the k-epsilon pass (images included in every slice).
+/// Inputs of the stand-alone k-epsilon pass (images included in every slice).
+#[cfg(test)]
 pub struct KEpsInput<'a> {
     /// Positions [m].
     pub pos: &'a [Vec2],
@@ -115,6 +140,7 @@ pub struct KEpsInput<'a> {
 }
 
 /// Rates of every real particle into `out`.
+#[cfg(test)]
 pub fn k_epsilon_rates(model: &KEpsilon, input: &KEpsInput, out: &mut [KEpsRates]) {
     let kern = input.kernel;
     let eta_sq = crate::momentum::VISCOUS_ETA_SQ * kern.h() * kern.h();
@@ -140,14 +166,12 @@ pub fn k_epsilon_rates(model: &KEpsilon, input: &KEpsInput, out: &mut [KEpsRates
             eps_sum += vol_j * w * input.eps[j];
             weight += vol_j * w;
         }
-        let production = nui * input.strain_sq[i];
-        let eps_avg = eps_sum / weight;
-        *o = KEpsRates {
-            k_source: production + dk / model.sigma_k,
-            k_sink: ei / ki,
-            eps_source: model.c_eps1 * ei / ki * production + de / model.sigma_eps,
-            eps_sink: model.c_eps2 * eps_avg / ki,
+        let sums = KEpsSums {
+            diffusion_k: dk,
+            diffusion_eps: de,
+            eps_average: eps_sum / weight,
         };
+        *o = model.rates(ki, ei, nui, input.strain_sq[i], &sums);
     });
 }
 

@@ -74,10 +74,48 @@ pub fn pack(particles: &Particles, viscosity: Real, out: &mut Vec<PairData>) {
     });
 }
 
+/// What the k-epsilon terms of the pair loop read of one particle.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct KEpsData {
+    /// k [m^2/s^2].
+    pub k: Real,
+    /// eps [m^2/s^3].
+    pub eps: Real,
+    /// Eddy viscosity nu_T [m^2/s].
+    pub nu_t: Real,
+}
+
+/// Fill `out` with the k-epsilon record of every particle (images included).
+pub fn pack_k_epsilon(particles: &Particles, out: &mut Vec<KEpsData>) {
+    let p = particles;
+    out.resize(p.len(), KEpsData::default());
+    out.par_iter_mut().enumerate().for_each(|(j, d)| {
+        *d = KEpsData {
+            k: p.k[j],
+            eps: p.eps[j],
+            nu_t: p.nu_t[j],
+        };
+    });
+}
+
+/// The neighbour sums of the k-epsilon equations of one particle.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct KEpsSums {
+    /// Diffusion of k, sum_j m_j 2 (nu_i + nu_j) / (rho_i + rho_j) F r^2/(r^2 + eta^2) (k_i - k_j) [m^2/s^3].
+    pub diffusion_k: Real,
+    /// The same for eps [m^2/s^4].
+    pub diffusion_eps: Real,
+    /// Shepard average of eps around i [m^2/s^3].
+    pub eps_average: Real,
+}
+
 /// Read-only inputs of a pass.
 pub struct PassInput<'a> {
     /// Packed particles, images included ([`pack`]).
     pub data: &'a [PairData],
+    /// k, eps and nu_T, images included ([`pack_k_epsilon`]; read only
+    /// with `RateTerms::k_epsilon`, may be empty otherwise).
+    pub k_eps: &'a [KEpsData],
     /// Neighbour lists of the real particles.
     pub nl: &'a NeighbourList,
     /// Kernel.
@@ -94,6 +132,8 @@ pub struct RateTerms {
     /// Add the per-particle eddy viscosity nu_T to the laminar one, and
     /// compute the velocity gradient the turbulence models read.
     pub eddy_viscosity: bool,
+    /// Also sum the k-epsilon diffusion and eps average (needs `eddy_viscosity`).
+    pub k_epsilon: bool,
     /// alpha c0 h of the artificial viscosity [m^2/s] (0: term off).
     pub alpha_c0_h: Real,
     /// Use L_i gradW in the continuity equation.
@@ -127,6 +167,9 @@ pub struct PassOutput<'a> {
     /// Renormalised velocity gradient (written only when the scene has an
     /// eddy viscosity, but always one entry per real particle).
     pub gradient: &'a mut [VelocityGradient],
+    /// k-epsilon sums (written only with `RateTerms::k_epsilon`, but always
+    /// one entry per real particle).
+    pub k_eps: &'a mut [KEpsSums],
 }
 
 /// Maxima over the real particles, for the time step and blow-up checks.
@@ -160,6 +203,9 @@ const RENORMALISE: u8 = 4;
 const DENSITY_DIFFUSION: u8 = 8;
 /// Velocity gradient for the turbulence models.
 const VELOCITY_GRADIENT: u8 = 16;
+/// k-epsilon diffusion and eps average (only with the velocity gradient and
+/// the viscous term).
+const K_EPSILON: u8 = 32;
 
 /// Run the pass for every real particle.
 pub fn compute_rates(input: &PassInput, terms: &RateTerms, out: PassOutput) -> RateMaxima {
@@ -168,7 +214,8 @@ pub fn compute_rates(input: &PassInput, terms: &RateTerms, out: PassOutput) -> R
         | bit(terms.alpha_c0_h > 0.0, ARTIFICIAL_VISCOSITY)
         | bit(terms.renormalise, RENORMALISE)
         | bit(terms.delta_c0_h > 0.0, DENSITY_DIFFUSION)
-        | bit(terms.eddy_viscosity, VELOCITY_GRADIENT);
+        | bit(terms.eddy_viscosity, VELOCITY_GRADIENT)
+        | bit(terms.k_epsilon && terms.eddy_viscosity, K_EPSILON);
     macro_rules! with_flags {
         ($($f:literal)*) => {
             match flags {
@@ -177,7 +224,9 @@ pub fn compute_rates(input: &PassInput, terms: &RateTerms, out: PassOutput) -> R
             }
         };
     }
-    with_flags!(0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31)
+    // k-epsilon comes only with the eddy viscosity: 49 = 32 + 16 + 1, and so on.
+    with_flags!(0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31
+                49 51 53 55 57 59 61 63)
 }
 
 fn run<const TERMS: u8>(input: &PassInput, terms: &RateTerms, out: PassOutput) -> RateMaxima {
@@ -186,6 +235,7 @@ fn run<const TERMS: u8>(input: &PassInput, terms: &RateTerms, out: PassOutput) -
     let renorm = TERMS & RENORMALISE != 0;
     let diffusion = TERMS & DENSITY_DIFFUSION != 0;
     let gradient = TERMS & VELOCITY_GRADIENT != 0;
+    let keps = TERMS & K_EPSILON != 0;
     let moments = renorm || gradient;
     let k = input.kernel;
     let w0 = k.value(0.0);
@@ -198,10 +248,15 @@ fn run<const TERMS: u8>(input: &PassInput, terms: &RateTerms, out: PassOutput) -
         .zip(out.drho.par_iter_mut())
         .zip(out.smoothed_vel.par_iter_mut().zip(out.fluid_support.par_iter_mut()))
         .zip(out.concentration_gradient.par_iter_mut())
-        .zip(out.correction.par_iter_mut().zip(out.gradient.par_iter_mut()))
+        .zip(
+            out.correction
+                .par_iter_mut()
+                .zip(out.gradient.par_iter_mut())
+                .zip(out.k_eps.par_iter_mut()),
+        )
         .enumerate()
         .map(
-            |(i, ((((acc_out, drho_out), (sm_out, support_out)), grad_c_out), (l_out, g_out)))| {
+            |(i, ((((acc_out, drho_out), (sm_out, support_out)), grad_c_out), ((l_out, g_out), ke_out)))| {
                 let di = &data[i];
                 let (xi, vi, rho_i) = (di.pos, di.vel, di.rho);
                 let inv_rho_i = 1.0 / rho_i;
@@ -213,6 +268,9 @@ fn run<const TERMS: u8>(input: &PassInput, terms: &RateTerms, out: PassOutput) -
                 let mut shepard = ShepardSum::with_self(di.vol, w0, vi);
                 let mut support = 0.0;
                 let mut grad_c = Vec2::zeros();
+                let ke_i = if keps { input.k_eps[i] } else { KEpsData::default() };
+                let (mut dk, mut de) = (0.0, 0.0);
+                let mut eps_sum = if keps { di.vol * w0 * ke_i.eps } else { 0.0 };
                 for &j in input.nl.of(i) {
                     let dj = &data[j as usize];
                     let rij = xi - dj.pos;
@@ -230,6 +288,16 @@ fn run<const TERMS: u8>(input: &PassInput, terms: &RateTerms, out: PassOutput) -
                     if viscous {
                         let vij_visc = vi - dj.vel_visc;
                         acc += viscous_acceleration(dj.vol, di.mu + dj.mu, inv_rho_i, r_sq, f, visc_eta_sq, vij_visc);
+                        if keps {
+                            // The k and eps diffusion with the eddy viscosity
+                            // (sigma applied by the model), in the viscous form.
+                            let ke_j = &input.k_eps[j as usize];
+                            let c = dj.mass * 2.0 * (ke_i.nu_t + ke_j.nu_t) / (rho_i + dj.rho) * f * r_sq
+                                / (r_sq + visc_eta_sq);
+                            dk += c * (ke_i.k - ke_j.k);
+                            de += c * (ke_i.eps - ke_j.eps);
+                            eps_sum += dj.vol * w * ke_j.eps;
+                        }
                     }
                     if av {
                         acc += artificial_viscous_acceleration(
@@ -285,6 +353,13 @@ fn run<const TERMS: u8>(input: &PassInput, terms: &RateTerms, out: PassOutput) -
                 *acc_out = acc;
                 *drho_out = drho;
                 *sm_out = shepard.average();
+                if keps {
+                    *ke_out = KEpsSums {
+                        diffusion_k: dk,
+                        diffusion_eps: de,
+                        eps_average: eps_sum / shepard.weight,
+                    };
+                }
                 *support_out = support;
                 *grad_c_out = grad_c;
                 RateMaxima {
@@ -327,6 +402,14 @@ mod tests {
             }
         }
         particles.vel_visc = particles.vel.clone();
+        // k and eps fields varying in space, nu_T from them.
+        let model = crate::k_epsilon::KEpsilon::default();
+        for i in 0..particles.len() {
+            let x = particles.pos[i];
+            particles.k[i] = 1e-3 * (1.0 + 20.0 * x.x + 5.0 * x.y * x.y);
+            particles.eps[i] = 2e-3 * (1.0 + 10.0 * x.y + 3.0 * x.x * x.y);
+            particles.nu_t[i] = model.eddy_viscosity(particles.k[i], particles.eps[i]);
+        }
         let mut grid = CellGrid::default();
         grid.build(&particles.pos, kernel.support()).unwrap();
         let mut nl = NeighbourList::default();
@@ -338,16 +421,20 @@ mod tests {
         drho: Vec<Real>,
         correction: Vec<Mat2>,
         gradient: Vec<VelocityGradient>,
+        k_eps: Vec<KEpsSums>,
     }
 
     fn pass(particles: &Particles, kernel: &WendlandC2, nl: &NeighbourList, renormalise: bool) -> Outputs {
         let n = particles.len();
         let mut data = Vec::new();
         pack(particles, 1e-6, &mut data);
+        let mut k_eps_data = Vec::new();
+        pack_k_epsilon(particles, &mut k_eps_data);
         let terms = RateTerms {
             gravity: Vec2::zeros(),
             viscosity: 1e-6,
             eddy_viscosity: true,
+            k_epsilon: true,
             alpha_c0_h: 0.0,
             renormalise,
             delta_c0_h: 0.0,
@@ -362,9 +449,11 @@ mod tests {
         );
         let mut correction = vec![Mat2::zeros(); n];
         let mut gradient = vec![VelocityGradient::default(); n];
+        let mut k_eps = vec![KEpsSums::default(); n];
         compute_rates(
             &PassInput {
                 data: &data,
+                k_eps: &k_eps_data,
                 nl,
                 kernel,
             },
@@ -377,12 +466,14 @@ mod tests {
                 concentration_gradient: &mut grad_c,
                 correction: &mut correction,
                 gradient: &mut gradient,
+                k_eps: &mut k_eps,
             },
         );
         Outputs {
             drho,
             correction,
             gradient,
+            k_eps,
         }
     }
 
@@ -446,6 +537,41 @@ mod tests {
             }
         }
         assert!(interior > 150);
+
+        // The k-epsilon rates from the fused sums equal the stand-alone loop's.
+        let model = crate::k_epsilon::KEpsilon::default();
+        let strain_sq: Vec<Real> = ref_grad.iter().map(|g| g.strain_magnitude().powi(2)).collect();
+        let mut reference = vec![crate::k_epsilon::KEpsRates::default(); n];
+        let input = crate::k_epsilon::KEpsInput {
+            pos: &particles.pos,
+            rho: &particles.rho,
+            mass: &particles.mass,
+            nu_t: &particles.nu_t,
+            k: &particles.k,
+            eps: &particles.eps,
+            strain_sq: &strain_sq,
+            nl: &nl,
+            kernel: &kernel,
+        };
+        crate::k_epsilon::k_epsilon_rates(&model, &input, &mut reference);
+        let mut diffusing = 0;
+        for i in 0..n {
+            let (p, s) = (&particles, &fused.k_eps[i]);
+            let got = model.rates(p.k[i], p.eps[i], p.nu_t[i], strain_sq[i], s);
+            let want = reference[i];
+            let close = |a: Real, b: Real| (a - b).abs() <= 1e-9 * (1.0 + b.abs());
+            assert!(close(got.k_source, want.k_source), "particle {i}: {got:?} vs {want:?}");
+            assert!(
+                close(got.eps_source, want.eps_source),
+                "particle {i}: {got:?} vs {want:?}"
+            );
+            assert!(close(got.eps_sink, want.eps_sink) && close(got.k_sink, want.k_sink));
+            diffusing += (s.diffusion_k.abs() > 1e-9) as usize;
+        }
+        assert!(
+            diffusing > n / 2,
+            "the k field does not diffuse: the comparison has no teeth"
+        );
         assert!(
             worst_plain > 0.02,
             "the plain rate is nearly exact too ({worst_plain}): the test has no teeth"

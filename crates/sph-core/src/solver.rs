@@ -25,14 +25,16 @@ use crate::buffers::OpenBoundaries;
 use crate::error::SphError;
 use crate::ghost_walls::{identity_map, GhostWalls};
 use crate::images::ImageSet;
-use crate::k_epsilon::{k_epsilon_rates, KEpsInput, KEpsRates, KEpsilon};
+use crate::k_epsilon::{KEpsRates, KEpsilon};
 use crate::kernel::WendlandC2;
 use crate::math::{Mat2, Real, Vec2};
 use crate::mixing_length::MixingLength;
 use crate::neighbours::{CellGrid, NeighbourList};
 use crate::particles::{Kind, Particles, PermuteScratch};
 use crate::pressure_smoothing::{blend, smoothed_pressure};
-use crate::rates::{compute_rates, pack, PairData, PassInput, PassOutput, RateMaxima, RateTerms};
+use crate::rates::{
+    compute_rates, pack, pack_k_epsilon, KEpsData, KEpsSums, PairData, PassInput, PassOutput, RateMaxima, RateTerms,
+};
 use crate::scene::Scene;
 use crate::state::SolverState;
 use crate::turbulence::Turbulence;
@@ -121,10 +123,11 @@ pub struct Simulation {
     concentration_gradient: Vec<Vec2>,
     correction: Vec<Mat2>,
     pair_data: Vec<PairData>,
+    k_eps_data: Vec<KEpsData>,
+    k_eps_sums: Vec<KEpsSums>,
     scratch: Vec<Real>,
     open: OpenBoundaries,
     gradients: Vec<VelocityGradient>,
-    strain_sq: Vec<Real>,
     keps_rates: Vec<KEpsRates>,
     k0: Vec<Real>,
     eps0: Vec<Real>,
@@ -146,6 +149,7 @@ impl Simulation {
             gravity: scene.gravity,
             viscosity: scene.viscosity,
             eddy_viscosity: scene.turbulence.is_some(),
+            k_epsilon: matches!(scene.turbulence, Some(Turbulence::KEpsilon { .. })),
             alpha_c0_h: scene.artificial_viscosity * scene.eos.c0 * scene.h,
             renormalise: scene.renormalise,
             delta_c0_h: scene.density_diffusion * scene.eos.c0 * scene.h,
@@ -191,10 +195,11 @@ impl Simulation {
             concentration_gradient: Vec::new(),
             correction: Vec::new(),
             pair_data: Vec::new(),
+            k_eps_data: Vec::new(),
+            k_eps_sums: Vec::new(),
             scratch: Vec::new(),
             open,
             gradients: Vec::new(),
-            strain_sq: Vec::new(),
             keps_rates: Vec::new(),
             k0: Vec::new(),
             eps0: Vec::new(),
@@ -592,13 +597,18 @@ impl Simulation {
                 self.nu_t_max = p.nu_t[..n].iter().copied().fold(0.0, Real::max);
             }
             self.images.update_turbulence(p);
+            if let Turbulence::KEpsilon { .. } = turbulence {
+                pack_k_epsilon(p, &mut self.k_eps_data);
+            }
         }
         self.phases.turbulence += started.elapsed().as_secs_f64();
 
         let started = Instant::now();
         pack(&self.particles, self.scene.viscosity, &mut self.pair_data);
+        self.k_eps_sums.resize(n, KEpsSums::default());
         let input = PassInput {
             data: &self.pair_data,
+            k_eps: &self.k_eps_data,
             nl: &self.nl,
             kernel: &self.kernel,
         };
@@ -613,6 +623,7 @@ impl Simulation {
                 concentration_gradient: &mut self.concentration_gradient,
                 correction: &mut self.correction,
                 gradient: &mut self.gradients,
+                k_eps: &mut self.k_eps_sums,
             },
         );
         self.phases.interactions += started.elapsed().as_secs_f64();
@@ -647,29 +658,16 @@ impl Simulation {
         self.nu_t_max = p.nu_t[..n].iter().copied().fold(0.0, Real::max);
     }
 
-    /// The k and eps rates from the strain of the pass just done.
+    /// The k and eps rates from the strain and the neighbour sums of the
+    /// pass just done.
     fn k_epsilon(&mut self, model: &KEpsilon) {
         let n = self.particles.n_real;
-        self.strain_sq.clear();
-        self.strain_sq
-            .extend(self.gradients[..n].iter().map(|g| g.strain_magnitude().powi(2)));
-        self.keps_rates.resize(n, KEpsRates::default());
         let p = &self.particles;
-        k_epsilon_rates(
-            model,
-            &KEpsInput {
-                pos: &p.pos,
-                rho: &p.rho,
-                mass: &p.mass,
-                nu_t: &p.nu_t,
-                k: &p.k,
-                eps: &p.eps,
-                strain_sq: &self.strain_sq,
-                nl: &self.nl,
-                kernel: &self.kernel,
-            },
-            &mut self.keps_rates,
-        );
+        self.keps_rates.resize(n, KEpsRates::default());
+        self.keps_rates.par_iter_mut().enumerate().for_each(|(i, r)| {
+            let strain_sq = self.gradients[i].strain_magnitude().powi(2);
+            *r = model.rates(p.k[i], p.eps[i], p.nu_t[i], strain_sq, &self.k_eps_sums[i]);
+        });
     }
 
     fn first_non_finite(&self) -> SphError {
