@@ -83,8 +83,10 @@ $(RUNS)/%/frames.parquet: cases/%.toml | build
 	$(RELEASE)/sph-run $< --out $(RUNS)/$* --threads $(THREADS) --resume $(SET) || \
 	  { status=$$?; [ -f $@ ] && mv $@ $(RUNS)/$*/frames.stopped.parquet; exit $$status; }
 
+# p, u, v from the run's time-averaged bed probes (bed.parquet) when it has them.
 $(RUNS)/%/probes.parquet: $(RUNS)/%/frames.parquet
-	$(RELEASE)/jump-probe $< -o $@ --spin-up $(SPIN_UP)
+	$(RELEASE)/jump-probe $< -o $@ --spin-up $(SPIN_UP) \
+	  $$([ -f $(RUNS)/$*/bed.parquet ] && echo --bed $(RUNS)/$*/bed.parquet)
 
 $(RUNS)/%/stats.parquet: $(RUNS)/%/probes.parquet
 	$(RELEASE)/jump-spectra $< -o $(RUNS)/$*

@@ -28,6 +28,7 @@ use std::path::{Path, PathBuf};
 
 use serde_json::json;
 
+use crate::bed_io::BedSeries;
 use crate::error::{Error, Result};
 use crate::field::{Field, Frame};
 use crate::frames_io::{open_frames, FrameSource};
@@ -65,6 +66,9 @@ pub struct Options {
     pub distances: Vec<f64>,
     /// Requested spin-up \[s\].
     pub spin_up: f64,
+    /// Time-averaged bed probes (sph-run's `bed.parquet`): when given, the
+    /// `p`, `u`, `v` series come from there instead of the frames.
+    pub bed: Option<BedSeries>,
 }
 
 impl Default for Options {
@@ -72,6 +76,7 @@ impl Default for Options {
         Self {
             distances: DEFAULT_DISTANCES.to_vec(),
             spin_up: DEFAULT_SPIN_UP,
+            bed: None,
         }
     }
 }
@@ -129,6 +134,8 @@ pub struct FrameState {
 #[derive(Debug, Clone)]
 pub struct Analysis {
     pub source: PathBuf,
+    /// The bed-probe file the `p`, `u`, `v` series come from (None: the frames).
+    pub bed_source: Option<PathBuf>,
     pub case_name: Option<String>,
     /// The spin-up applied \[s\] and the one asked for.
     pub spin_up: f64,
@@ -302,9 +309,30 @@ pub fn analyse(source: &dyn FrameSource, channel: &Channel, options: &Options) -
                 value: surface_elevation(&field, channel, x),
             });
         }
+        let bed_frame = match &options.bed {
+            Some(bed) => Some((
+                bed,
+                bed.frame(t).ok_or_else(|| Error::NoData {
+                    path: bed.path.clone(),
+                    reason: format!("no bed-probe frame at t = {t} s, a frame time of {}", path.display()),
+                })?,
+            )),
+            None => None,
+        };
         for (k, probe) in probes.iter().enumerate() {
-            let p = bed_pressure(&field, channel, probe.x);
-            let uv = near_bed_velocity(&field, channel, probe.x);
+            let (p, uv) = match bed_frame {
+                Some((bed, frame)) => {
+                    let [p, u, v] = bed.interpolate(frame, probe.x);
+                    (
+                        p.is_finite().then_some(p),
+                        (u.is_finite() && v.is_finite()).then_some((u, v)),
+                    )
+                }
+                None => (
+                    bed_pressure(&field, channel, probe.x),
+                    near_bed_velocity(&field, channel, probe.x),
+                ),
+            };
             if p.is_none() || uv.is_none() {
                 gaps[k] += 1;
             }
@@ -335,6 +363,7 @@ pub fn analyse(source: &dyn FrameSource, channel: &Channel, options: &Options) -
     let summary = kinds.and_then(|k| summarise(&t, &k));
     Ok(Analysis {
         source: path,
+        bed_source: options.bed.as_ref().map(|b| b.path.clone()),
         case_name: None,
         spin_up,
         spin_up_requested: options.spin_up,
@@ -357,6 +386,10 @@ impl Analysis {
     pub fn metadata(&self) -> Vec<(String, String)> {
         let mut m: Vec<(String, String)> = vec![
             ("source".into(), self.source.display().to_string()),
+            (
+                "bed_source".into(),
+                self.bed_source.as_ref().map_or("none".into(), |p| p.display().to_string()),
+            ),
             ("jump_probe_version".into(), env!("CARGO_PKG_VERSION").into()),
             ("mean_toe_x".into(), self.mean_toe_x.to_string()),
             (
@@ -391,7 +424,12 @@ impl Analysis {
                     "max_air_gap_spacings": surface::MAX_AIR_GAP_SPACINGS,
                     "toe_detect_fraction": surface::TOE_DETECT_FRACTION,
                     "toe_foot_fraction": surface::TOE_FOOT_FRACTION,
-                    "p": "Shepard average at 0.5 spacing above the bed of p_j + rho_j g (y_j - bed)",
+                    "p": if self.bed_source.is_some() {
+                        "mean over each frame interval (sph-run bed.parquet, linear between stations) of the Shepard average at 0.5 spacing above the bed of p_j + rho_j g (y_j - bed)"
+                    } else {
+                        "Shepard average at 0.5 spacing above the bed of p_j + rho_j g (y_j - bed)"
+                    },
+                    "uv": if self.bed_source.is_some() { "frame-interval mean (bed.parquet)" } else { "instantaneous (frames)" },
                     "uv_height": NEAR_BED_HEIGHT,
                     "eta_down_yt": ETA_DOWN_YT,
                     "a_jump_toe_margin_y1": jump_type::A_JUMP_TOE_MARGIN_Y1,
@@ -512,12 +550,68 @@ mod tests {
     }
 
     #[test]
+    fn bed_probes_replace_the_frame_interpolation_of_p_u_v() {
+        let c = channel();
+        let source = MemoryFrames::new("mem", frames(6));
+        // Stations every 0.05 m over the channel; p = 1000 + 10 x + t,
+        // u = 2 t, v = -x: linear, so the interpolated series are exact.
+        let x: Vec<f64> = (0..=40).map(|k| c.x_inflow + 0.05 * k as f64).collect();
+        let t: Vec<f64> = (0..6).map(|k| 0.5 * k as f64).collect();
+        let values = t
+            .iter()
+            .map(|&t| x.iter().map(|&x| [1000.0 + 10.0 * x + t, 2.0 * t, -x]).collect())
+            .collect();
+        let bed = BedSeries {
+            path: "bed.parquet".into(),
+            t: t.clone(),
+            x,
+            values,
+        };
+        let options = Options {
+            distances: vec![0.07],
+            spin_up: 1.0,
+            bed: Some(bed.clone()),
+        };
+        let a = analyse(&source, &c, &options).unwrap();
+        let xp = a.probes[0].x;
+        let rows = |s: &'static str| a.rows.iter().filter(move |r| r.signal == s && r.d == Some(0.07));
+        assert_eq!(rows("p").count(), 4);
+        for r in rows("p") {
+            assert!(
+                (r.value - (1000.0 + 10.0 * xp + r.t)).abs() < 1e-9,
+                "{} at t = {}",
+                r.value,
+                r.t
+            );
+        }
+        for r in rows("u") {
+            assert!((r.value - 2.0 * r.t).abs() < 1e-12);
+        }
+        for r in rows("v") {
+            assert!((r.value + xp).abs() < 1e-12);
+        }
+        let md = a.metadata();
+        assert!(md.iter().any(|(k, v)| k == "bed_source" && v == "bed.parquet"));
+        // A bed file without the frames' times is refused, naming it.
+        let mut short = bed;
+        short.t.truncate(3);
+        short.values.truncate(3);
+        let options = Options {
+            bed: Some(short),
+            ..options
+        };
+        let e = analyse(&source, &c, &options).unwrap_err().to_string();
+        assert!(e.starts_with("bed.parquet: no bed-probe frame at t = 1.5 s"), "{e}");
+    }
+
+    #[test]
     fn analyses_constructed_frames() {
         let c = channel();
         let source = MemoryFrames::new("mem", frames(6));
         let options = Options {
             distances: vec![0.07, 0.2, 5.0],
             spin_up: 1.0,
+            bed: None,
         };
         let a = analyse(&source, &c, &options).unwrap();
         assert_eq!(a.spin_up, 1.0);
@@ -579,12 +673,14 @@ mod tests {
         let bad = Options {
             distances: vec![0.1, 0.1],
             spin_up: 0.0,
+            bed: None,
         };
         let e = analyse(&source, &c, &bad).unwrap_err().to_string();
         assert!(e.contains("given twice"), "{e}");
         let bad = Options {
             distances: vec![0.1],
             spin_up: -1.0,
+            bed: None,
         };
         assert!(analyse(&source, &c, &bad).is_err());
     }

@@ -106,14 +106,14 @@ pub struct FramesFile {
     pub rows: usize,
 }
 
-fn not_parquet(path: &Path, e: impl std::fmt::Display) -> Error {
+pub(crate) fn not_parquet(path: &Path, e: impl std::fmt::Display) -> Error {
     Error::NotParquet {
         path: path.to_path_buf(),
         message: one_line(e),
     }
 }
 
-fn builder(path: &Path) -> Result<ParquetRecordBatchReaderBuilder<File>> {
+pub(crate) fn builder(path: &Path) -> Result<ParquetRecordBatchReaderBuilder<File>> {
     let file = File::open(path).map_err(|error| Error::Open {
         path: path.to_path_buf(),
         error,
@@ -196,7 +196,11 @@ fn read_metadata(builder: &ParquetRecordBatchReaderBuilder<File>) -> BTreeMap<St
 }
 
 /// A float column of a batch as f64.
-fn float_column(path: &Path, batch: &arrow::record_batch::RecordBatch, name: &'static str) -> Result<Float64Array> {
+pub(crate) fn float_column(
+    path: &Path,
+    batch: &arrow::record_batch::RecordBatch,
+    name: &'static str,
+) -> Result<Float64Array> {
     let array: &ArrayRef = batch.column_by_name(name).ok_or_else(|| Error::MissingColumn {
         path: path.to_path_buf(),
         column: name,
@@ -215,7 +219,7 @@ fn float_column(path: &Path, batch: &arrow::record_batch::RecordBatch, name: &'s
         .clone())
 }
 
-fn check_nulls(path: &Path, array: &Float64Array, name: &'static str, row0: usize) -> Result<()> {
+pub(crate) fn check_nulls(path: &Path, array: &Float64Array, name: &'static str, row0: usize) -> Result<()> {
     if array.null_count() == 0 {
         return Ok(());
     }

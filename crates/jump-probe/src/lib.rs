@@ -44,7 +44,10 @@
 //!   the fluid region — [`analysis`].
 //! - Bed pressure: Shepard average, centred half a spacing above the bed,
 //!   of the neighbours' pressures carried hydrostatically to the bed; `u`,
-//!   `v`: Shepard averages 0.01 m above the bed — [`analysis`].
+//!   `v`: Shepard averages 0.01 m above the bed — [`analysis`]. With
+//!   `--bed RUN/bed.parquet` the same quantities come from sph-run's
+//!   time-averaged bed probes instead (means over every step of a frame
+//!   interval, free of the acoustic noise a frame samples) — [`bed_io`].
 //! - Jump type per frame: A-jump when the toe is more than `y1` upstream of
 //!   the drop and the surface is raised over its edge; otherwise the sign of
 //!   the circulation of the roller window (`4 yt` downstream of the drop's
@@ -55,6 +58,7 @@
 //! Entry points: [`run`] (file to file) and [`analyse`] (any [`FrameSource`]).
 
 pub mod analysis;
+pub mod bed_io;
 pub mod error;
 pub mod field;
 pub mod frames_io;
@@ -65,6 +69,7 @@ pub mod output;
 pub mod surface;
 
 pub use analysis::{analyse, run, Analysis, Options, Probe, Stations, DEFAULT_DISTANCES, DEFAULT_SPIN_UP};
+pub use bed_io::BedSeries;
 pub use error::{Error, Result};
 pub use field::{Field, Frame, Particle};
 pub use frames_io::{open_frames, FrameSource, FramesFile, MemoryFrames};

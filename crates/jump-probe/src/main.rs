@@ -5,7 +5,7 @@ use std::process::ExitCode;
 
 use anyhow::Result;
 use clap::Parser;
-use jump_probe::{run, Options, DEFAULT_SPIN_UP};
+use jump_probe::{run, BedSeries, Options, DEFAULT_SPIN_UP};
 
 /// Probe series of a hydraulic jump from SPH particle frames.
 ///
@@ -55,6 +55,13 @@ struct Cli {
     /// frames would remain.
     #[arg(long, value_name = "SECONDS", default_value_t = DEFAULT_SPIN_UP)]
     spin_up: f64,
+
+    /// Take p, u, v from sph-run's time-averaged bed probes (RUN/bed.parquet:
+    /// means over every step of each frame interval) instead of
+    /// interpolating the particles of each frame, whose pressure carries
+    /// acoustic noise.
+    #[arg(long, value_name = "BED.parquet")]
+    bed: Option<PathBuf>,
 }
 
 fn main() -> ExitCode {
@@ -72,6 +79,7 @@ fn real_main(cli: &Cli) -> Result<()> {
     let options = Options {
         distances: cli.distances.clone(),
         spin_up: cli.spin_up,
+        bed: cli.bed.as_deref().map(BedSeries::read).transpose()?,
     };
     let a = run(&cli.frames, &cli.output, &options)?;
     for note in &a.notes {

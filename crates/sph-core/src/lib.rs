@@ -19,7 +19,9 @@
 //! loop: `neighbours`, `rates` (the fused pair pass: one neighbour loop per
 //! stage gives the accelerations, the density rate, the XSPH average, the
 //! renormalisation matrix and the velocity gradient the turbulence models
-//! read), `timestep`, `solver`; `vorticity` for output.
+//! read), `timestep`, `solver`; output: `vorticity`, `point_probes`
+//! (pressure and velocity at fixed points averaged over every step of an
+//! output interval, free of the acoustic noise a frame samples).
 //!
 //! ```
 //! use sph_core::{LinearEos, ParticleInit, Periodic, Scene, Simulation, Vec2};
@@ -56,6 +58,7 @@ mod neighbours;
 mod outflow;
 mod particles;
 mod periodic;
+mod point_probes;
 mod pressure_smoothing;
 mod rates;
 mod renormalise;
@@ -81,6 +84,7 @@ pub use neighbours::{CellGrid, NeighbourList};
 pub use outflow::{Outflow, Tailgate, TailgateState};
 pub use particles::{Kind, ParticleInit, Particles};
 pub use periodic::Periodic;
+pub use point_probes::{PointProbe, PointProbes, ProbeReading, MIN_SUPPORT as PROBE_MIN_SUPPORT};
 pub use pressure_smoothing::PressureSmoothing;
 pub use rates::RateMaxima;
 pub use renormalise::{correction_from_moment, moment_matrix, MIN_EIGENVALUE};

@@ -92,15 +92,20 @@ impl CellGrid {
         &self.entries
     }
 
-    /// Visit every particle index in the 3x3 cells around `x`.
+    /// Visit every particle index in the 3x3 cells around `x` (none if
+    /// `x` is more than a cell outside the grid).
     #[inline]
     pub fn for_each_near(&self, x: Vec2, mut f: impl FnMut(u32)) {
-        let ix = ((x.x - self.origin.x) / self.cell) as isize;
-        let iy = ((x.y - self.origin.y) / self.cell) as isize;
+        let ix = ((x.x - self.origin.x) / self.cell).floor() as isize;
+        let iy = ((x.y - self.origin.y) / self.cell).floor() as isize;
+        let x0 = (ix - 1).max(0);
+        let x1 = (ix + 1).min(self.nx as isize - 1);
+        if x0 > x1 {
+            return;
+        }
+        let (x0, x1) = (x0 as usize, x1 as usize);
         for cy in (iy - 1).max(0)..=(iy + 1).min(self.ny as isize - 1) {
             let row = cy as usize * self.nx;
-            let x0 = (ix - 1).max(0) as usize;
-            let x1 = (ix + 1).min(self.nx as isize - 1) as usize;
             let a = self.cell_start[row + x0] as usize;
             let b = self.cell_start[row + x1 + 1] as usize;
             for &j in &self.entries[a..b] {

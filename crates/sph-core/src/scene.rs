@@ -10,6 +10,7 @@ use crate::math::{Real, Vec2};
 use crate::outflow::Outflow;
 use crate::particles::ParticleInit;
 use crate::periodic::Periodic;
+use crate::point_probes::PointProbe;
 use crate::pressure_smoothing::PressureSmoothing;
 use crate::timestep::TimeStepControl;
 use crate::turbulence::Turbulence;
@@ -69,6 +70,8 @@ pub struct Scene {
     pub density_band: Real,
     /// Neighbour-list skin as a fraction of the support radius.
     pub skin: Real,
+    /// Time-averaged point probes (empty: none, and no cost).
+    pub probes: Vec<PointProbe>,
     /// Initial particles.
     pub particles: Vec<ParticleInit>,
 }
@@ -99,6 +102,7 @@ impl Scene {
             bounds: (Vec2::new(-1e3, -1e3), Vec2::new(1e3, 1e3)),
             density_band: 0.3,
             skin: 0.1,
+            probes: Vec::new(),
             particles: Vec::new(),
         }
     }

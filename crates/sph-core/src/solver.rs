@@ -31,6 +31,7 @@ use crate::math::{Mat2, Real, Vec2};
 use crate::mixing_length::MixingLength;
 use crate::neighbours::{CellGrid, NeighbourList};
 use crate::particles::{Kind, Particles, PermuteScratch};
+use crate::point_probes::{PointProbes, ProbeReading};
 use crate::pressure_smoothing::{blend, smoothed_pressure};
 use crate::rates::{
     compute_rates, pack, pack_k_epsilon, KEpsData, KEpsSums, PairData, PassInput, PassOutput, RateMaxima, RateTerms,
@@ -95,7 +96,14 @@ pub struct PhaseTimes {
     pub smoothing: f64,
     /// Predictor and corrector updates, image updates, buffers, wall push-back.
     pub integration: f64,
+    /// Point probes (sampled after every step; zero without probes).
+    pub probes: f64,
 }
+
+/// Steps between two samples of the point probes: at the paper's
+/// c0 = 30 m/s and 0.010 m spacing, a sample every 0.5 ms (2 kHz), well
+/// above the acoustic band the frame average has to remove.
+pub const PROBE_STRIDE: u32 = 4;
 
 /// A running simulation.
 pub struct Simulation {
@@ -132,6 +140,9 @@ pub struct Simulation {
     k0: Vec<Real>,
     eps0: Vec<Real>,
     nu_t_max: Real,
+    probes: PointProbes,
+    probe_pending: Real,
+    probe_steps: u32,
     phases: PhaseTimes,
     maxima: RateMaxima,
     time: Real,
@@ -204,6 +215,9 @@ impl Simulation {
             k0: Vec::new(),
             eps0: Vec::new(),
             nu_t_max: 0.0,
+            probes: PointProbes::new(&scene.probes),
+            probe_pending: 0.0,
+            probe_steps: 0,
             phases: PhaseTimes::default(),
             maxima: RateMaxima::default(),
             time: 0.0,
@@ -479,7 +493,40 @@ impl Simulation {
             self.phases.neighbours += started.elapsed().as_secs_f64();
         }
         // Rates at t^{n+1}: the next predictor's, and the next time step's maxima.
-        self.rates(true)
+        self.rates(true)?;
+        if !self.probes.is_empty() {
+            // Sampled every PROBE_STRIDE steps, each sample standing for the
+            // steps since the previous one.
+            self.probe_pending += dt;
+            self.probe_steps += 1;
+            if self.probe_steps == PROBE_STRIDE {
+                self.sample_probes();
+            }
+        }
+        Ok(())
+    }
+
+    fn sample_probes(&mut self) {
+        let started = Instant::now();
+        let (g, dt) = (self.scene.gravity, self.probe_pending);
+        self.probes.accumulate(&self.particles, &self.grid, &self.kernel, g, dt);
+        self.probe_pending = 0.0;
+        self.probe_steps = 0;
+        self.phases.probes += started.elapsed().as_secs_f64();
+    }
+
+    /// The point probes' readings averaged over the steps since the last
+    /// call (sampled every [`PROBE_STRIDE`] steps and once more here, see
+    /// [`PointProbes`]), one per probe of the scene; with no step since
+    /// then, the instantaneous readings.
+    pub fn take_probe_readings(&mut self, out: &mut Vec<Option<ProbeReading>>) {
+        if self.probe_pending > 0.0 {
+            self.sample_probes();
+        } else if self.probes.is_fresh() {
+            self.probe_pending = 1.0;
+            self.sample_probes();
+        }
+        self.probes.take(out);
     }
 
     /// A fluid particle with almost no fluid around it (a drop in the air,

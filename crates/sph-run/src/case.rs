@@ -96,6 +96,10 @@ pub struct TimeSection {
 pub struct OutputSection {
     /// Interval between frames [s].
     pub interval: f64,
+    /// Spacing of the time-averaged bed probes of a channel scene
+    /// (`bed.parquet`) [m]; absent: the particle spacing; 0: none.
+    #[serde(default)]
+    pub bed_probes: Option<f64>,
 }
 
 /// `[particles]`.
@@ -506,6 +510,11 @@ fn check_case(case: &Case, file: &str) -> Result<(), CaseError> {
             case.numerics.cfl,
             "above the stable limit 0.5 of the predictor-corrector",
         );
+    }
+    if let Some(b) = case.output.bed_probes {
+        if !(b >= 0.0 && b.is_finite()) {
+            return invalid("output.bed_probes", b, "must be zero (none) or a positive spacing");
+        }
     }
     if case.output.interval > case.time.end {
         return invalid("output.interval", case.output.interval, "longer than time.end");

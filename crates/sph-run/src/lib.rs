@@ -1,7 +1,9 @@
 //! # sph-run: the executor
 //!
 //! Case file (TOML, SI units) -> [`Scene`](sph_core::Scene) -> solver ->
-//! `frames.parquet` + `run.json` (+ VTK). The binary `sph-run` is a thin
+//! `frames.parquet` + `run.json` (+ VTK; + `bed.parquet`, the time-averaged
+//! bed probes of a channel scene). Both Parquet files are written in parts
+//! (`parted`) so that a checkpointed run resumes without loss. The binary `sph-run` is a thin
 //! shell over [`run_case`]; `sph-validate` runs the validation ladder.
 //!
 //! ```no_run
@@ -12,11 +14,13 @@
 //! ```
 
 pub mod atomic;
+pub mod bed_writer;
 pub mod case;
 pub mod channel_metrics;
 pub mod checkpoint;
 pub mod frames;
 pub mod frames_reader;
+pub mod parted;
 pub mod run_info;
 pub mod runner;
 pub mod scenes;

@@ -12,6 +12,7 @@ use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use sph_core::{Simulation, SphError};
 
+use crate::bed_writer::BedWriter;
 use crate::case::{Case, TurbulenceModel};
 use crate::checkpoint::{digest, RunCheckpoint};
 use crate::frames::{FrameWriter, TurbulenceColumns};
@@ -133,6 +134,21 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
         keep_parts,
         first_frame,
     )?;
+    let mut bed = if built.bed_stations.is_empty() {
+        None
+    } else {
+        let metadata = vec![
+            ("case_name".to_string(), case.name.clone()),
+            ("git_revision".to_string(), GIT_REVISION.to_string()),
+            ("geometry".to_string(), serde_json::to_string(&geometry)?),
+        ];
+        Some(BedWriter::create(
+            &opts.out.join("bed.parquet"),
+            metadata,
+            &built.bed_stations,
+            keep_parts,
+        )?)
+    };
     let mut vtk = if opts.vtk {
         Some(VtkSeries::new(
             &opts.out,
@@ -176,6 +192,9 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
         }
         let start = Instant::now();
         frames.write_frame(&sim)?;
+        if let Some(b) = bed.as_mut() {
+            b.write_frame(&mut sim)?;
+        }
         if let Some(v) = vtk.as_mut() {
             v.write_frame(&sim)?;
         }
@@ -188,6 +207,9 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
         let due = opts.checkpoint_every.is_some_and(|d| last_checkpoint.elapsed() >= d);
         if k < n_frames && (interrupted || due) {
             let parts = frames.checkpoint()?;
+            if let Some(b) = bed.as_mut() {
+                b.checkpoint()?;
+            }
             output_time += start.elapsed();
             RunCheckpoint {
                 case_digest,
@@ -216,8 +238,14 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
     let out_start = Instant::now();
     if interrupted {
         frames.snapshot()?;
+        if let Some(b) = bed.as_mut() {
+            b.snapshot()?;
+        }
     } else {
         frames.finish()?;
+        if let Some(b) = bed {
+            b.finish()?;
+        }
         if checkpoint_written {
             let _ = std::fs::remove_file(opts.out.join(crate::checkpoint::FILE));
             checkpoint_written = false;
@@ -256,6 +284,7 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
                 ("interactions", t.interactions),
                 ("smoothing", t.smoothing),
                 ("integration", t.integration),
+                ("probes", t.probes),
             ]
             .iter()
             .map(|(n, v)| (n.to_string(), *v))

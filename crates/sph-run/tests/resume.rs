@@ -57,7 +57,18 @@ fn killed_and_resumed_run_is_bitwise_identical() {
         "frames differ after a kill at {:.0} % of the run (checkpoint present: {had_checkpoint})",
         100.0 * fraction
     );
+    // The time-averaged bed probes resume with the frames, to the bit.
+    let (ba, bb) = (
+        std::fs::read(a.join("bed.parquet")).unwrap(),
+        std::fs::read(b.join("bed.parquet")).unwrap(),
+    );
+    assert!(
+        ba == bb,
+        "bed.parquet differs after a kill at {:.0} % of the run",
+        100.0 * fraction
+    );
     assert!(!b.join("checkpoint.bin").exists() && !b.join(".frames.parts").exists());
+    assert!(!b.join(".bed.parts").exists());
 }
 
 #[test]

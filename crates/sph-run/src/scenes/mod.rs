@@ -1,6 +1,7 @@
 //! Case -> scene: the geometry and initial state of each scene kind, and the
 //! numerical settings common to all of them.
 
+pub mod bed_probes;
 mod channel;
 mod dam_break;
 mod lattice;
@@ -52,6 +53,9 @@ pub struct BuiltScene {
     pub scene: Scene,
     /// What `run.json` records.
     pub geometry: Geometry,
+    /// x of the bed probe stations of a channel scene (two probes each in
+    /// `scene.probes`, see [`bed_probes`]) [m]; empty: none.
+    pub bed_stations: Vec<f64>,
 }
 
 /// Build the scene a case describes.
@@ -83,6 +87,7 @@ pub fn build_scene(case: &Case) -> BuiltScene {
         interval: n.pressure_smoothing.interval.max(1),
     });
     let mut channel_geometry = None;
+    let mut bed_stations = Vec::new();
     let reference_length = match &case.scene {
         SceneSection::Tank { width, depth, height } => tank::build(&mut scene, *width, *depth, *height),
         SceneSection::Poiseuille { gap, length, force } => poiseuille::build(&mut scene, *gap, *length, *force),
@@ -134,6 +139,11 @@ pub fn build_scene(case: &Case) -> BuiltScene {
                 },
             };
             let geometry = channel::build(&mut scene, &spec);
+            let station_spacing = case.output.bed_probes.unwrap_or(dx);
+            if station_spacing > 0.0 {
+                bed_stations = bed_probes::stations(&geometry, station_spacing);
+                scene.probes = bed_probes::probes(&geometry, &bed_stations);
+            }
             channel_geometry = Some(geometry);
             *inflow_depth
         }
@@ -141,7 +151,11 @@ pub fn build_scene(case: &Case) -> BuiltScene {
     scene.turbulence = turbulence(case, channel_geometry.as_ref(), reference_length);
     let mut geometry = geometry_of(&scene, reference_length);
     geometry.channel = channel_geometry;
-    BuiltScene { scene, geometry }
+    BuiltScene {
+        scene,
+        geometry,
+        bed_stations,
+    }
 }
 
 fn geometry_of(scene: &Scene, reference_length: f64) -> Geometry {
