@@ -30,6 +30,9 @@ pub enum Slip {
     NoSlip,
     /// Zero normal velocity, no shear (ghost velocity = mirror of v).
     FreeSlip,
+    /// Free-slip ghosts, and the shear stress of a smooth wall's log law on
+    /// the fluid next to it (see `wall_function`).
+    WallFunction,
 }
 
 /// A wall: a polyline of at least two points [m], fluid on the left.
@@ -48,6 +51,7 @@ struct Segment {
     normal: Vec2,
     len: Real,
     no_slip: bool,
+    wall_function: bool,
 }
 
 impl Segment {
@@ -88,6 +92,7 @@ impl GhostWalls {
         let mut corners = Vec::new();
         for wall in walls {
             let no_slip = wall.slip == Slip::NoSlip;
+            let wall_function = wall.slip == Slip::WallFunction;
             let first = segments.len();
             for pair in wall.points.windows(2) {
                 let d = pair[1] - pair[0];
@@ -102,6 +107,7 @@ impl GhostWalls {
                     normal: Vec2::new(-dir.y, dir.x),
                     len,
                     no_slip,
+                    wall_function,
                 });
             }
             for k in first + 1..segments.len() {
@@ -125,6 +131,26 @@ impl GhostWalls {
     /// True when the scene has no wall.
     pub fn is_empty(&self) -> bool {
         self.segments.is_empty()
+    }
+
+    /// True when some wall has a wall function.
+    pub fn has_wall_function(&self) -> bool {
+        self.segments.iter().any(|s| s.wall_function)
+    }
+
+    /// The nearest wall-function segment whose foot point from `x` lies on
+    /// it, on the fluid side and closer than `range`: its distance [m] and
+    /// unit tangent.
+    pub fn nearest_wall_function(&self, x: Vec2, range: Real) -> Option<(Real, Vec2)> {
+        let mut best: Option<(Real, Vec2)> = None;
+        for s in self.segments.iter().filter(|s| s.wall_function) {
+            let r = x - s.start;
+            let (t, d) = (s.dir.dot(&r), s.normal.dot(&r));
+            if (0.0..=s.len).contains(&t) && d > -1e-12 && d < range && best.is_none_or(|(b, _)| d < b) {
+                best = Some((d.max(0.0), s.dir));
+            }
+        }
+        best
     }
 
     /// Signed distance [m] of `x` from the nearest wall segment, positive on

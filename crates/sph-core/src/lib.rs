@@ -15,7 +15,8 @@
 //! `momentum` (pressure, laminar and eddy viscous, artificial viscosity),
 //! `renormalise`, `xsph`, `pressure_smoothing`, `velocity_gradient`,
 //! `mixing_length`, `k_epsilon`, `turbulence`; boundaries: `images`,
-//! `ghost_walls`, `periodic`, `inflow`, `outflow`, `buffers`; the step
+//! `ghost_walls`, `wall_function` (log-law shear of a smooth wall behind
+//! free-slip ghosts), `periodic`, `inflow`, `outflow`, `buffers`; the step
 //! loop: `neighbours`, `rates` (the fused pair pass: one neighbour loop per
 //! stage gives the accelerations, the density rate, the XSPH average, the
 //! renormalisation matrix and the velocity gradient the turbulence models
@@ -69,6 +70,7 @@ mod timestep;
 mod turbulence;
 mod velocity_gradient;
 mod vorticity;
+mod wall_function;
 mod xsph;
 
 pub use eos::LinearEos;
@@ -94,3 +96,4 @@ pub use state::{OpenState, SolverState};
 pub use timestep::TimeStepControl;
 pub use turbulence::Turbulence;
 pub use velocity_gradient::VelocityGradient;
+pub use wall_function::WallFunction;

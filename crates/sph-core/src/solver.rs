@@ -41,6 +41,7 @@ use crate::state::SolverState;
 use crate::turbulence::Turbulence;
 use crate::velocity_gradient::VelocityGradient;
 use crate::vorticity::vorticity;
+use crate::wall_function::WallFunction;
 use crate::xsph::transport_velocity;
 
 /// Depth behind a wall, in particle spacings, below which a put-back
@@ -140,6 +141,7 @@ pub struct Simulation {
     k0: Vec<Real>,
     eps0: Vec<Real>,
     nu_t_max: Real,
+    wall_function: Option<WallFunction>,
     probes: PointProbes,
     probe_pending: Real,
     probe_steps: u32,
@@ -156,6 +158,9 @@ impl Simulation {
         scene.validate()?;
         let kernel = WendlandC2::new(scene.h);
         let walls = GhostWalls::new(&scene.walls);
+        let wall_function = walls
+            .has_wall_function()
+            .then(|| WallFunction::smooth(scene.viscosity, scene.spacing));
         let terms = RateTerms {
             gravity: scene.gravity,
             viscosity: scene.viscosity,
@@ -215,6 +220,7 @@ impl Simulation {
             k0: Vec::new(),
             eps0: Vec::new(),
             nu_t_max: 0.0,
+            wall_function,
             probes: PointProbes::new(&scene.probes),
             probe_pending: 0.0,
             probe_steps: 0,
@@ -674,6 +680,9 @@ impl Simulation {
             },
         );
         self.phases.interactions += started.elapsed().as_secs_f64();
+        if let Some(wf) = self.wall_function {
+            self.wall_shear(&wf);
+        }
         if !(self.maxima.speed.is_finite() && self.maxima.acc.is_finite()) {
             return Err(self.first_non_finite());
         }
@@ -686,6 +695,25 @@ impl Simulation {
         }
         self.phases.turbulence += started.elapsed().as_secs_f64();
         Ok(())
+    }
+
+    /// Add the wall function's shear to the accelerations of the fluid
+    /// particles next to a wall-function wall (all of them are in
+    /// `near_wall`, whose reach is the list radius, beyond the 2 dx layer).
+    fn wall_shear(&mut self, wf: &WallFunction) {
+        let p = &self.particles;
+        let mut acc_max = self.maxima.acc;
+        for &i in &self.near_wall {
+            let i = i as usize;
+            if p.kind[i] != Kind::Fluid {
+                continue;
+            }
+            if let Some((y, tangent)) = self.walls.nearest_wall_function(p.pos[i], wf.layer()) {
+                self.acc[i] += wf.acceleration(p.vel[i], y, tangent);
+                acc_max = acc_max.max(self.acc[i].norm());
+            }
+        }
+        self.maxima.acc = acc_max;
     }
 
     /// nu_T of every real particle from the velocity gradients of the pass

@@ -366,6 +366,9 @@ pub enum BedCondition {
     NoSlip,
     /// Zero normal velocity only.
     FreeSlip,
+    /// Free-slip ghosts and the smooth-wall log-law shear stress on the
+    /// first two particle rows (sph-core `wall_function`).
+    WallFunction,
 }
 
 impl SceneSection {

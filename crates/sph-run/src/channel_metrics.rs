@@ -1,7 +1,10 @@
 //! Validation metrics of the open-channel rungs, from the run's frames.
 //!
 //! - Uniform supercritical channel (tailwater depth = inflow depth):
-//!   `depth x=0.5`, `depth x=1.0` (|<eta - bed> - y1| / y1),
+//!   `depth x=0.5`, `depth x=1.0` (|<eta - bed> - y_ref| / y_ref, with
+//!   y_ref = y1 on a free-slip or no-slip bed, the frictionless reference,
+//!   and on a `wall_function` bed the depth of the gradually varied flow
+//!   with smooth-wall friction, [`friction_depth`]),
 //!   `discharge x=0.5`, `discharge x=1.0` (|<q> - V1 y1| / (V1 y1)),
 //!   averaged over 2 s <= t <= 12 s, and `count drift`
 //!   (max |N - <N>| / <N> of the fluid particle count after 2 s).
@@ -17,7 +20,7 @@
 
 use anyhow::{bail, Result};
 
-use crate::case::{Case, SceneSection};
+use crate::case::{BedCondition, Case, SceneSection};
 use crate::frames_reader::Frame;
 use crate::validation::Score;
 
@@ -66,6 +69,48 @@ pub fn toe(f: &Frame, dx: f64, bed: impl Fn(f64) -> f64, y1: f64, yt: f64, x_end
     None
 }
 
+/// Depth [m] at `x` [m] of a supercritical stream entering a smooth,
+/// horizontal, wide channel at depth `y1` [m] and speed `v1` [m/s]: the
+/// gradually varied flow dy/dx = -S_f / (1 - F^2), S_f = u_tau^2 / (g y),
+/// with u_tau from the depth-averaged smooth-wall log law
+/// U / u_tau = (ln(E y u_tau / nu) - 1) / kappa (kappa = 0.41, E = 9.0),
+/// integrated with RK4 in 1 mm steps. For T1's stream (y1 = 0.035 m,
+/// V1 = 1.93 m/s) the friction factor 8 (u_tau / U)^2 is 0.016 and the
+/// depth grows by 3.1 % in 0.5 m and 6.3 % in 1.0 m.
+pub fn friction_depth(y1: f64, v1: f64, nu: f64, x: f64) -> f64 {
+    const G: f64 = 9.81;
+    let q = y1 * v1;
+    const KAPPA: f64 = 0.41;
+    const E: f64 = 9.0;
+    let nu = nu.max(1e-9);
+    // Newton on s (ln(E y s / nu) - 1) = kappa u, from below the root.
+    let u_tau = |u: f64, y: f64| {
+        let mut s = 0.01 * u;
+        for _ in 0..40 {
+            let l = (E * y * s / nu).ln() - 1.0;
+            s -= (s * l - KAPPA * u) / (l + 1.0);
+        }
+        s
+    };
+    let slope = |y: f64| {
+        let u = q / y;
+        let ut = u_tau(u, y);
+        let f2 = u * u / (G * y);
+        -(ut * ut / (G * y)) / (1.0 - f2)
+    };
+    let steps = (x / 1e-3).ceil().max(1.0) as usize;
+    let h = x / steps as f64;
+    let mut y = y1;
+    for _ in 0..steps {
+        let k1 = slope(y);
+        let k2 = slope(y + 0.5 * h * k1);
+        let k3 = slope(y + 0.5 * h * k2);
+        let k4 = slope(y + h * k3);
+        y += h * (k1 + 2.0 * k2 + 2.0 * k3 + k4) / 6.0;
+    }
+    y
+}
+
 fn mean(v: &[f64]) -> f64 {
     v.iter().sum::<f64>() / v.len().max(1) as f64
 }
@@ -79,11 +124,13 @@ pub fn score_channel(case: &Case, frames: &[Frame]) -> Result<Vec<Score>> {
         inflow_depth: y1,
         inflow_velocity: v1,
         tailwater_depth: yt,
+        bed: bed_condition,
         ..
     } = &case.scene
     else {
         bail!("{}: not a channel case", case.name);
     };
+    let friction = *bed_condition == BedCondition::WallFunction;
     let (y1, v1, yt) = (*y1, *v1, *yt);
     let dx = case.particles.spacing;
     let x_outflow = length - 2.0 * case.particles.h_over_spacing * dx;
@@ -106,7 +153,15 @@ pub fn score_channel(case: &Case, frames: &[Frame]) -> Result<Vec<Score>> {
                 .map(|e| e - bed(x0))
                 .collect();
             let q: Vec<f64> = window.iter().map(|f| discharge(f, x0, dx)).collect();
-            out.push(s(&format!("depth x={x0:.1}"), (mean(&depths) - y1).abs() / y1));
+            let reference = if friction {
+                friction_depth(y1, v1, case.fluid.viscosity, x0)
+            } else {
+                y1
+            };
+            out.push(s(
+                &format!("depth x={x0:.1}"),
+                (mean(&depths) - reference).abs() / reference,
+            ));
             out.push(s(
                 &format!("discharge x={x0:.1}"),
                 (mean(&q) - v1 * y1).abs() / (v1 * y1),
@@ -152,6 +207,20 @@ mod tests {
             x += dx;
         }
         f
+    }
+
+    #[test]
+    fn friction_depth_follows_the_gradually_varied_flow_of_a_smooth_channel() {
+        // Against an explicit Euler integration of the same law in 0.1 mm
+        // steps (a different integrator, done apart).
+        let (y1, v1, nu) = (0.035, 1.93, 1e-6);
+        let y05 = friction_depth(y1, v1, nu, 0.5);
+        assert!((y05 / y1 - 1.0313).abs() < 0.001, "{y05}");
+        let y10 = friction_depth(y1, v1, nu, 1.0);
+        assert!((y10 / y1 - 1.0630).abs() < 0.001, "{y10}");
+        assert_eq!(friction_depth(y1, v1, nu, 0.0), y1);
+        // A slower stream is closer to critical: it deepens faster.
+        assert!(friction_depth(0.05, 1.2, nu, 0.5) / 0.05 > y05 / y1);
     }
 
     #[test]

@@ -136,6 +136,7 @@ pub fn build_scene(case: &Case) -> BuiltScene {
                 slip: match bed {
                     BedCondition::NoSlip => Slip::NoSlip,
                     BedCondition::FreeSlip => Slip::FreeSlip,
+                    BedCondition::WallFunction => Slip::WallFunction,
                 },
             };
             let geometry = channel::build(&mut scene, &spec);
@@ -168,6 +169,7 @@ fn geometry_of(scene: &Scene, reference_length: f64) -> Geometry {
                 slip: match w.slip {
                     Slip::NoSlip => "no_slip",
                     Slip::FreeSlip => "free_slip",
+                    Slip::WallFunction => "wall_function",
                 },
             })
             .collect(),
