@@ -309,30 +309,12 @@ pub fn analyse(source: &dyn FrameSource, channel: &Channel, options: &Options) -
                 value: surface_elevation(&field, channel, x),
             });
         }
-        let bed_frame = match &options.bed {
-            Some(bed) => Some((
-                bed,
-                bed.frame(t).ok_or_else(|| Error::NoData {
-                    path: bed.path.clone(),
-                    reason: format!("no bed-probe frame at t = {t} s, a frame time of {}", path.display()),
-                })?,
-            )),
-            None => None,
-        };
+        if options.bed.is_some() {
+            return Ok(());
+        }
         for (k, probe) in probes.iter().enumerate() {
-            let (p, uv) = match bed_frame {
-                Some((bed, frame)) => {
-                    let [p, u, v] = bed.interpolate(frame, probe.x);
-                    (
-                        p.is_finite().then_some(p),
-                        (u.is_finite() && v.is_finite()).then_some((u, v)),
-                    )
-                }
-                None => (
-                    bed_pressure(&field, channel, probe.x),
-                    near_bed_velocity(&field, channel, probe.x),
-                ),
-            };
+            let p = bed_pressure(&field, channel, probe.x);
+            let uv = near_bed_velocity(&field, channel, probe.x);
             if p.is_none() || uv.is_none() {
                 gaps[k] += 1;
             }
@@ -348,6 +330,34 @@ pub fn analyse(source: &dyn FrameSource, channel: &Channel, options: &Options) -
         }
         Ok(())
     })?;
+    // With the bed probes: p, u, v at every row time of bed.parquet after
+    // the spin-up (a higher rate than the frames).
+    if let Some(bed) = &options.bed {
+        let first = bed.t.partition_point(|&t| t < spin_up - 1e-9 * spin_up.max(1.0));
+        if bed.t.len() - first < 2 {
+            return Err(Error::NoData {
+                path: bed.path.clone(),
+                reason: format!("fewer than two bed-probe rows from t = {spin_up} s on"),
+            });
+        }
+        for frame in first..bed.t.len() {
+            let t = bed.t[frame];
+            for (k, probe) in probes.iter().enumerate() {
+                let [p, u, v] = bed.interpolate(frame, probe.x);
+                if !(p.is_finite() && u.is_finite() && v.is_finite()) {
+                    gaps[k] += 1;
+                }
+                for (signal, value) in [(signal::P, p), (signal::U, u), (signal::V, v)] {
+                    rows.push(ProbeRow {
+                        signal,
+                        d: Some(probe.d),
+                        t,
+                        value,
+                    });
+                }
+            }
+        }
+    }
     for (probe, &n) in probes.iter().zip(&gaps) {
         if n > 0 {
             notes.push(format!(
@@ -425,11 +435,11 @@ impl Analysis {
                     "toe_detect_fraction": surface::TOE_DETECT_FRACTION,
                     "toe_foot_fraction": surface::TOE_FOOT_FRACTION,
                     "p": if self.bed_source.is_some() {
-                        "mean over each frame interval (sph-run bed.parquet, linear between stations) of the Shepard average at 0.5 spacing above the bed of p_j + rho_j g (y_j - bed)"
+                        "mean over each bed interval (sph-run bed.parquet rows, linear between stations) of the Shepard average at 0.5 spacing above the bed of p_j + rho_j g (y_j - bed)"
                     } else {
                         "Shepard average at 0.5 spacing above the bed of p_j + rho_j g (y_j - bed)"
                     },
-                    "uv": if self.bed_source.is_some() { "frame-interval mean (bed.parquet)" } else { "instantaneous (frames)" },
+                    "uv": if self.bed_source.is_some() { "bed-interval mean (bed.parquet)" } else { "instantaneous (frames)" },
                     "uv_height": NEAR_BED_HEIGHT,
                     "eta_down_yt": ETA_DOWN_YT,
                     "a_jump_toe_margin_y1": jump_type::A_JUMP_TOE_MARGIN_Y1,
@@ -553,10 +563,11 @@ mod tests {
     fn bed_probes_replace_the_frame_interpolation_of_p_u_v() {
         let c = channel();
         let source = MemoryFrames::new("mem", frames(6));
-        // Stations every 0.05 m over the channel; p = 1000 + 10 x + t,
-        // u = 2 t, v = -x: linear, so the interpolated series are exact.
+        // Stations every 0.05 m over the channel, rows every 0.25 s (twice
+        // the frame rate); p = 1000 + 10 x + t, u = 2 t, v = -x: linear, so
+        // the interpolated series are exact.
         let x: Vec<f64> = (0..=40).map(|k| c.x_inflow + 0.05 * k as f64).collect();
-        let t: Vec<f64> = (0..6).map(|k| 0.5 * k as f64).collect();
+        let t: Vec<f64> = (0..=10).map(|k| 0.25 * k as f64).collect();
         let values = t
             .iter()
             .map(|&t| x.iter().map(|&x| [1000.0 + 10.0 * x + t, 2.0 * t, -x]).collect())
@@ -575,7 +586,8 @@ mod tests {
         let a = analyse(&source, &c, &options).unwrap();
         let xp = a.probes[0].x;
         let rows = |s: &'static str| a.rows.iter().filter(move |r| r.signal == s && r.d == Some(0.07));
-        assert_eq!(rows("p").count(), 4);
+        // The bed rows from t = 1 s on: 1.0, 1.25, ..., 2.5.
+        assert_eq!(rows("p").map(|r| r.t).collect::<Vec<_>>(), t[4..].to_vec());
         for r in rows("p") {
             assert!(
                 (r.value - (1000.0 + 10.0 * xp + r.t)).abs() < 1e-9,
@@ -590,18 +602,20 @@ mod tests {
         for r in rows("v") {
             assert!((r.value + xp).abs() < 1e-12);
         }
+        // The surface series keep the frame times.
+        assert_eq!(a.rows.iter().filter(|r| r.signal == "eta_up").count(), 4);
         let md = a.metadata();
         assert!(md.iter().any(|(k, v)| k == "bed_source" && v == "bed.parquet"));
-        // A bed file without the frames' times is refused, naming it.
+        // A bed file that ends before the spin-up is refused, naming it.
         let mut short = bed;
-        short.t.truncate(3);
-        short.values.truncate(3);
+        short.t.truncate(4);
+        short.values.truncate(4);
         let options = Options {
             bed: Some(short),
             ..options
         };
         let e = analyse(&source, &c, &options).unwrap_err().to_string();
-        assert!(e.starts_with("bed.parquet: no bed-probe frame at t = 1.5 s"), "{e}");
+        assert!(e.starts_with("bed.parquet: fewer than two bed-probe rows"), "{e}");
     }
 
     #[test]

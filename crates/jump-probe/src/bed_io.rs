@@ -1,14 +1,14 @@
 //! Reading `bed.parquet`, the time-averaged bed probes sph-run writes for a
-//! channel run (sph-run `bed_writer`): one row per station per frame,
-//! sorted by `t` then `x`; columns `t` \[s\], `x` \[m\], `p` \[Pa\], `u`, `v`
+//! channel run (sph-run `bed_writer`): one row per station per bed
+//! interval (50 Hz by default), sorted by `t` then `x`; columns `t` \[s\], `x` \[m\], `p` \[Pa\], `u`, `v`
 //! \[m/s\] (nullable: a dry station), `wet` \[-\].
 //!
-//! Why: `p`, `u` and `v` there are means over every step of each frame
+//! Why: `p`, `u` and `v` there are means over every step of each bed
 //! interval, free of the acoustic noise that an instantaneous frame
 //! samples and folds onto the jump's 0-5 Hz band. With `--bed` jump-probe
-//! takes its `p`, `u`, `v` series from this file, linearly interpolated
-//! between the two stations around each probe, instead of interpolating
-//! the particles of each frame.
+//! takes its `p`, `u`, `v` series from this file, at its row times,
+//! linearly interpolated between the two stations around each probe,
+//! instead of interpolating the particles of each frame.
 //!
 //! Checks, each refused with a one-line [`Error`] naming the file and the
 //! column: the five columns present and of a floating type, `t` and `x`

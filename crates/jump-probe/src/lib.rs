@@ -46,8 +46,9 @@
 //!   of the neighbours' pressures carried hydrostatically to the bed; `u`,
 //!   `v`: Shepard averages 0.01 m above the bed — [`analysis`]. With
 //!   `--bed RUN/bed.parquet` the same quantities come from sph-run's
-//!   time-averaged bed probes instead (means over every step of a frame
-//!   interval, free of the acoustic noise a frame samples) — [`bed_io`].
+//!   time-averaged bed probes instead (means over every step of each bed
+//!   interval, 50 Hz by default, free of the acoustic noise a frame
+//!   samples), at the bed file's row times — [`bed_io`].
 //! - Jump type per frame: A-jump when the toe is more than `y1` upstream of
 //!   the drop and the surface is raised over its edge; otherwise the sign of
 //!   the circulation of the roller window (`4 yt` downstream of the drop's

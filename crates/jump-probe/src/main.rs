@@ -57,9 +57,9 @@ struct Cli {
     spin_up: f64,
 
     /// Take p, u, v from sph-run's time-averaged bed probes (RUN/bed.parquet:
-    /// means over every step of each frame interval) instead of
-    /// interpolating the particles of each frame, whose pressure carries
-    /// acoustic noise.
+    /// means over every step of each bed interval, 50 Hz by default), at the
+    /// file's row times, instead of interpolating the particles of each
+    /// frame, whose pressure carries acoustic noise.
     #[arg(long, value_name = "BED.parquet")]
     bed: Option<PathBuf>,
 }

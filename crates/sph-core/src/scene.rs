@@ -72,6 +72,9 @@ pub struct Scene {
     pub skin: Real,
     /// Time-averaged point probes (empty: none, and no cost).
     pub probes: Vec<PointProbe>,
+    /// Interval of the probes' rows [s]: a row closes at every multiple of
+    /// it (None: only when the caller takes the rows).
+    pub probe_interval: Option<Real>,
     /// Initial particles.
     pub particles: Vec<ParticleInit>,
 }
@@ -103,6 +106,7 @@ impl Scene {
             density_band: 0.3,
             skin: 0.1,
             probes: Vec::new(),
+            probe_interval: None,
             particles: Vec::new(),
         }
     }

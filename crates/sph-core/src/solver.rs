@@ -145,6 +145,9 @@ pub struct Simulation {
     probes: PointProbes,
     probe_pending: Real,
     probe_steps: u32,
+    probe_row_end: Real,
+    probe_row_index: u64,
+    probe_rows: Vec<(Real, Vec<Option<ProbeReading>>)>,
     phases: PhaseTimes,
     maxima: RateMaxima,
     time: Real,
@@ -224,6 +227,9 @@ impl Simulation {
             probes: PointProbes::new(&scene.probes),
             probe_pending: 0.0,
             probe_steps: 0,
+            probe_row_end: Real::NAN,
+            probe_row_index: 0,
+            probe_rows: Vec::new(),
             phases: PhaseTimes::default(),
             maxima: RateMaxima::default(),
             time: 0.0,
@@ -501,38 +507,82 @@ impl Simulation {
         // Rates at t^{n+1}: the next predictor's, and the next time step's maxima.
         self.rates(true)?;
         if !self.probes.is_empty() {
-            // Sampled every PROBE_STRIDE steps, each sample standing for the
-            // steps since the previous one.
-            self.probe_pending += dt;
-            self.probe_steps += 1;
-            if self.probe_steps == PROBE_STRIDE {
-                self.sample_probes();
-            }
+            self.advance_probes(dt);
         }
         Ok(())
     }
 
-    fn sample_probes(&mut self) {
+    /// Sample the probes every [`PROBE_STRIDE`] steps, each sample standing
+    /// for the steps since the previous one, and close a row at every
+    /// multiple of the scene's `probe_interval`: the step that crosses it
+    /// is sampled, its weight split at the boundary between the closing
+    /// row and the next. Rows thus end at exact times whatever the step
+    /// sizes, and the step sequence does not depend on the probes.
+    fn advance_probes(&mut self, dt: Real) {
+        self.probe_pending += dt;
+        self.probe_steps += 1;
+        let Some(interval) = self.scene.probe_interval else {
+            if self.probe_steps == PROBE_STRIDE {
+                self.sample_probes(self.probe_pending);
+            }
+            return;
+        };
+        let tol = 1e-9 * self.time.abs().max(1.0);
+        if self.probe_row_end.is_nan() {
+            // A row starts at or just after a boundary (the run's start, a
+            // frame, a resume): it ends at the next multiple.
+            let start = self.time - self.probe_pending;
+            self.probe_row_index = ((start + tol) / interval).floor() as u64 + 1;
+            self.probe_row_end = self.probe_row_index as Real * interval;
+        }
+        if self.time >= self.probe_row_end - tol {
+            // Within the tolerance the step ends on the boundary.
+            let after = self.time - self.probe_row_end;
+            let after = if after > tol { after } else { 0.0 };
+            self.sample_probes(self.probe_pending - after);
+            let mut readings = Vec::new();
+            self.probes.take(&mut readings);
+            self.probe_rows.push((self.probe_row_end, readings));
+            self.probe_row_index += 1;
+            self.probe_row_end = self.probe_row_index as Real * interval;
+            if after > 0.0 {
+                self.sample_probes(after);
+            }
+        } else if self.probe_steps == PROBE_STRIDE {
+            self.sample_probes(self.probe_pending);
+        }
+    }
+
+    fn sample_probes(&mut self, weight: Real) {
         let started = Instant::now();
-        let (g, dt) = (self.scene.gravity, self.probe_pending);
-        self.probes.accumulate(&self.particles, &self.grid, &self.kernel, g, dt);
+        let g = self.scene.gravity;
+        self.probes
+            .accumulate(&self.particles, &self.grid, &self.kernel, g, weight);
         self.probe_pending = 0.0;
         self.probe_steps = 0;
         self.phases.probes += started.elapsed().as_secs_f64();
     }
 
-    /// The point probes' readings averaged over the steps since the last
-    /// call (sampled every [`PROBE_STRIDE`] steps and once more here, see
-    /// [`PointProbes`]), one per probe of the scene; with no step since
-    /// then, the instantaneous readings.
-    pub fn take_probe_readings(&mut self, out: &mut Vec<Option<ProbeReading>>) {
+    /// The point probes' rows completed since the last call, as (end time,
+    /// one reading per probe of the scene) (see [`PointProbes`] and
+    /// [`Scene::probe_interval`]). Steps since the last row boundary are
+    /// closed into a row at the current time; with no step since the last
+    /// call (the start of a run), the row holds the instantaneous readings.
+    pub fn take_probe_rows(&mut self, out: &mut Vec<(Real, Vec<Option<ProbeReading>>)>) {
+        out.clear();
+        out.append(&mut self.probe_rows);
         if self.probe_pending > 0.0 {
-            self.sample_probes();
-        } else if self.probes.is_fresh() {
-            self.probe_pending = 1.0;
-            self.sample_probes();
+            self.sample_probes(self.probe_pending);
         }
-        self.probes.take(out);
+        if !self.probes.is_fresh() || out.is_empty() {
+            if self.probes.is_fresh() {
+                self.sample_probes(1.0);
+            }
+            let mut readings = Vec::new();
+            self.probes.take(&mut readings);
+            out.push((self.time, readings));
+        }
+        self.probe_row_end = Real::NAN;
     }
 
     /// A fluid particle with almost no fluid around it (a drop in the air,

@@ -1,9 +1,11 @@
 //! `bed.parquet`: the time-averaged bed probes of a channel run, one row per
-//! station per frame, sorted by `t` then `x`.
+//! station per bed interval (`output.bed_interval`, 0.02 s by default: each
+//! frame interval split into equal parts no longer than that), sorted by
+//! `t` then `x`.
 //!
 //! | column | unit | meaning |
 //! |---|---|---|
-//! | `t` | s | frame time: the end of the averaging interval |
+//! | `t` | s | the end of the averaging interval |
 //! | `x` | m | station |
 //! | `p` | Pa | bed pressure averaged over the interval (null: dry) |
 //! | `u`, `v` | m/s | velocity 0.01 m above the bed, averaged (null: dry) |
@@ -11,7 +13,16 @@
 //!
 //! Each value is the mean over every step of the interval (t - interval, t]
 //! of the Shepard-interpolated instantaneous value (sph-core
-//! `point_probes`); the frame at t = 0 holds the instantaneous values.
+//! `point_probes`); the row at t = 0 holds the instantaneous values.
+//!
+//! Why 50 Hz and not the frame rate: the mean over an interval T is a
+//! box-car filter, |sin(pi f T) / (pi f T)|, which lets 30 % of a 7.5 Hz
+//! wave through at T = 0.1 s; sampled at 10 Hz, that wave folds onto
+//! 2.5 Hz, inside the band of the jump's oscillation. The 2 m channel
+//! between its open ends rings at about c0 / 2L = 7.5 Hz (session-5 T1:
+//! bed-pressure peaks at 2-5 Hz with 10 Hz rows). At 50 Hz the 7.5 Hz
+//! wave is resolved where it is, and the 40-50 Hz depth mode keeps
+//! about 10 % of its amplitude.
 //! The heights are those of `scenes::bed_probes`. Written in parts like
 //! `frames.parquet`, so a resumed run continues it.
 
@@ -40,7 +51,7 @@ pub const COLUMNS: [(&str, &str); 6] = [
 pub struct BedWriter {
     out: PartedWriter,
     stations: Vec<f64>,
-    readings: Vec<Option<ProbeReading>>,
+    rows: Vec<(f64, Vec<Option<ProbeReading>>)>,
 }
 
 impl BedWriter {
@@ -63,26 +74,32 @@ impl BedWriter {
         Ok(Self {
             out: PartedWriter::create(path, Arc::new(Schema::new(fields)), metadata, keep_parts)?,
             stations: stations.to_vec(),
-            readings: Vec::new(),
+            rows: Vec::new(),
         })
     }
 
-    /// Append the readings of `sim` averaged since the last frame.
+    /// Append the rows `sim` completed since the last frame (one batch).
     pub fn write_frame(&mut self, sim: &mut Simulation) -> Result<()> {
-        sim.take_probe_readings(&mut self.readings);
-        debug_assert_eq!(self.readings.len(), 2 * self.stations.len());
+        sim.take_probe_rows(&mut self.rows);
         let n = self.stations.len();
-        let pressure = |k: usize| self.readings[2 * k].map(|r| r.p);
-        let velocity = |k: usize| self.readings[2 * k + 1];
+        let rows = &self.rows;
+        debug_assert!(rows.iter().all(|(_, r)| r.len() == 2 * n));
+        let each = |f: &dyn Fn(&[Option<ProbeReading>], usize) -> Option<f64>| -> ArrayRef {
+            Arc::new(Float64Array::from_iter(
+                rows.iter().flat_map(|(_, r)| (0..n).map(move |k| f(r, k))),
+            ))
+        };
         let columns: Vec<ArrayRef> = vec![
-            Arc::new(Float64Array::from(vec![sim.time(); n])),
-            Arc::new(Float64Array::from(self.stations.clone())),
-            Arc::new(Float64Array::from_iter((0..n).map(pressure))),
-            Arc::new(Float64Array::from_iter((0..n).map(|k| velocity(k).map(|r| r.vel.x)))),
-            Arc::new(Float64Array::from_iter((0..n).map(|k| velocity(k).map(|r| r.vel.y)))),
             Arc::new(Float64Array::from_iter_values(
-                (0..n).map(|k| velocity(k).map_or(0.0, |r| r.wet)),
+                rows.iter().flat_map(|(t, _)| std::iter::repeat_n(*t, n)),
             )),
+            Arc::new(Float64Array::from_iter_values(
+                rows.iter().flat_map(|_| self.stations.iter().copied()),
+            )),
+            each(&|r, k| r[2 * k].map(|q| q.p)),
+            each(&|r, k| r[2 * k + 1].map(|q| q.vel.x)),
+            each(&|r, k| r[2 * k + 1].map(|q| q.vel.y)),
+            each(&|r, k| Some(r[2 * k + 1].map_or(0.0, |q| q.wet))),
         ];
         let batch = RecordBatch::try_new(self.out.schema().clone(), columns)?;
         self.out.write(&batch)

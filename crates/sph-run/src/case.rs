@@ -100,6 +100,21 @@ pub struct OutputSection {
     /// (`bed.parquet`) [m]; absent: the particle spacing; 0: none.
     #[serde(default)]
     pub bed_probes: Option<f64>,
+    /// Interval between the rows of `bed.parquet` [s]: the frame interval
+    /// split into equal parts no longer than this (absent: 0.02 s, 50 Hz).
+    #[serde(default)]
+    pub bed_interval: Option<f64>,
+}
+
+/// Default longest interval between two rows of `bed.parquet` [s].
+pub const DEFAULT_BED_INTERVAL: f64 = 0.02;
+
+impl OutputSection {
+    /// Sub-intervals of a frame interval at which the bed probes write.
+    pub fn bed_subintervals(&self) -> usize {
+        let b = self.bed_interval.unwrap_or(DEFAULT_BED_INTERVAL);
+        ((self.interval / b) * (1.0 - 1e-9)).ceil().max(1.0) as usize
+    }
 }
 
 /// `[particles]`.
@@ -517,6 +532,15 @@ fn check_case(case: &Case, file: &str) -> Result<(), CaseError> {
     if let Some(b) = case.output.bed_probes {
         if !(b >= 0.0 && b.is_finite()) {
             return invalid("output.bed_probes", b, "must be zero (none) or a positive spacing");
+        }
+    }
+    if let Some(b) = case.output.bed_interval {
+        if !(b > 0.0 && b.is_finite()) || b > case.output.interval {
+            return invalid(
+                "output.bed_interval",
+                b,
+                "must be a positive time no longer than output.interval",
+            );
         }
     }
     if case.output.interval > case.time.end {

@@ -144,6 +144,7 @@ pub fn build_scene(case: &Case) -> BuiltScene {
             if station_spacing > 0.0 {
                 bed_stations = bed_probes::stations(&geometry, station_spacing);
                 scene.probes = bed_probes::probes(&geometry, &bed_stations);
+                scene.probe_interval = Some(case.output.interval / case.output.bed_subintervals() as f64);
             }
             channel_geometry = Some(geometry);
             *inflow_depth
