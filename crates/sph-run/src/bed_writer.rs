@@ -47,6 +47,9 @@ pub const COLUMNS: [(&str, &str); 6] = [
     ("wet", "-"),
 ];
 
+/// One column's value from a row's readings and a station index.
+type Column = dyn Fn(&[Option<ProbeReading>], usize) -> Option<f64>;
+
 /// Streaming writer of `bed.parquet`.
 pub struct BedWriter {
     out: PartedWriter,
@@ -84,7 +87,7 @@ impl BedWriter {
         let n = self.stations.len();
         let rows = &self.rows;
         debug_assert!(rows.iter().all(|(_, r)| r.len() == 2 * n));
-        let each = |f: &dyn Fn(&[Option<ProbeReading>], usize) -> Option<f64>| -> ArrayRef {
+        let each = |f: &Column| -> ArrayRef {
             Arc::new(Float64Array::from_iter(
                 rows.iter().flat_map(|(_, r)| (0..n).map(move |k| f(r, k))),
             ))
