@@ -139,13 +139,6 @@ impl BedSeries {
         Ok(out)
     }
 
-    /// Index of the frame at time `t` (to 1e-9 relative), if the file has one.
-    pub fn frame(&self, t: f64) -> Option<usize> {
-        let tol = 1e-9 * t.abs().max(1.0);
-        let k = self.t.partition_point(|&ti| ti < t - tol);
-        (k < self.t.len() && (self.t[k] - t).abs() <= tol).then_some(k)
-    }
-
     /// `[p, u, v]` at `x` in frame `k`, linear between the two stations
     /// around `x`; NaN where either is dry or `x` is outside the stations.
     pub fn interpolate(&self, k: usize, x: f64) -> [f64; 3] {
@@ -226,13 +219,12 @@ mod tests {
         let bed = BedSeries::read(&path).unwrap();
         assert_eq!(bed.t, vec![0.0, 1.0]);
         assert_eq!(bed.x, vec![0.0, 0.5, 1.0]);
-        let k = bed.frame(1.0).unwrap();
+        let k = 1;
         let [p, u, v] = bed.interpolate(k, 0.2);
         assert!((p - 30.0).abs() < 1e-12 && (u - 1.0).abs() < 1e-12 && (v + 0.2).abs() < 1e-12);
         assert!(bed.interpolate(k, 0.7)[0].is_nan(), "next to a dry station");
         assert!(bed.interpolate(0, 0.7)[0].is_finite());
         assert!(bed.interpolate(0, 1.2)[0].is_nan(), "outside the stations");
-        assert!(bed.frame(0.5).is_none());
     }
 
     #[test]

@@ -86,7 +86,7 @@ pub use neighbours::{CellGrid, NeighbourList};
 pub use outflow::{Outflow, Tailgate, TailgateState};
 pub use particles::{Kind, ParticleInit, Particles};
 pub use periodic::Periodic;
-pub use point_probes::{PointProbe, PointProbes, ProbeReading, MIN_SUPPORT as PROBE_MIN_SUPPORT};
+pub use point_probes::{PointProbe, PointProbes, ProbeReading, ProbeRows, MIN_SUPPORT as PROBE_MIN_SUPPORT};
 pub use pressure_smoothing::PressureSmoothing;
 pub use rates::RateMaxima;
 pub use renormalise::{correction_from_moment, moment_matrix, MIN_EIGENVALUE};

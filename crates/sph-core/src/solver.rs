@@ -31,7 +31,7 @@ use crate::math::{Mat2, Real, Vec2};
 use crate::mixing_length::MixingLength;
 use crate::neighbours::{CellGrid, NeighbourList};
 use crate::particles::{Kind, Particles, PermuteScratch};
-use crate::point_probes::{PointProbes, ProbeReading};
+use crate::point_probes::{PointProbes, ProbeField, ProbeRows};
 use crate::pressure_smoothing::{blend, smoothed_pressure};
 use crate::rates::{
     compute_rates, pack, pack_k_epsilon, KEpsData, KEpsSums, PairData, PassInput, PassOutput, RateMaxima, RateTerms,
@@ -101,11 +101,6 @@ pub struct PhaseTimes {
     pub probes: f64,
 }
 
-/// Steps between two samples of the point probes: at the paper's
-/// c0 = 30 m/s and 0.010 m spacing, a sample every 0.5 ms (2 kHz), well
-/// above the acoustic band the frame average has to remove.
-pub const PROBE_STRIDE: u32 = 4;
-
 /// A running simulation.
 pub struct Simulation {
     scene: Scene,
@@ -143,11 +138,6 @@ pub struct Simulation {
     nu_t_max: Real,
     wall_function: Option<WallFunction>,
     probes: PointProbes,
-    probe_pending: Real,
-    probe_steps: u32,
-    probe_row_end: Real,
-    probe_row_index: u64,
-    probe_rows: Vec<(Real, Vec<Option<ProbeReading>>)>,
     phases: PhaseTimes,
     maxima: RateMaxima,
     time: Real,
@@ -224,12 +214,7 @@ impl Simulation {
             eps0: Vec::new(),
             nu_t_max: 0.0,
             wall_function,
-            probes: PointProbes::new(&scene.probes),
-            probe_pending: 0.0,
-            probe_steps: 0,
-            probe_row_end: Real::NAN,
-            probe_row_index: 0,
-            probe_rows: Vec::new(),
+            probes: PointProbes::new(&scene.probes, scene.probe_interval),
             phases: PhaseTimes::default(),
             maxima: RateMaxima::default(),
             time: 0.0,
@@ -507,82 +492,34 @@ impl Simulation {
         // Rates at t^{n+1}: the next predictor's, and the next time step's maxima.
         self.rates(true)?;
         if !self.probes.is_empty() {
-            self.advance_probes(dt);
+            let started = Instant::now();
+            let field = ProbeField {
+                particles: &self.particles,
+                grid: &self.grid,
+                kernel: &self.kernel,
+                gravity: self.scene.gravity,
+            };
+            self.probes.after_step(&field, self.time, dt);
+            self.phases.probes += started.elapsed().as_secs_f64();
         }
         Ok(())
     }
 
-    /// Sample the probes every [`PROBE_STRIDE`] steps, each sample standing
-    /// for the steps since the previous one, and close a row at every
-    /// multiple of the scene's `probe_interval`: the step that crosses it
-    /// is sampled, its weight split at the boundary between the closing
-    /// row and the next. Rows thus end at exact times whatever the step
-    /// sizes, and the step sequence does not depend on the probes.
-    fn advance_probes(&mut self, dt: Real) {
-        self.probe_pending += dt;
-        self.probe_steps += 1;
-        let Some(interval) = self.scene.probe_interval else {
-            if self.probe_steps == PROBE_STRIDE {
-                self.sample_probes(self.probe_pending);
-            }
-            return;
-        };
-        let tol = 1e-9 * self.time.abs().max(1.0);
-        if self.probe_row_end.is_nan() {
-            // A row starts at or just after a boundary (the run's start, a
-            // frame, a resume): it ends at the next multiple.
-            let start = self.time - self.probe_pending;
-            self.probe_row_index = ((start + tol) / interval).floor() as u64 + 1;
-            self.probe_row_end = self.probe_row_index as Real * interval;
-        }
-        if self.time >= self.probe_row_end - tol {
-            // Within the tolerance the step ends on the boundary.
-            let after = self.time - self.probe_row_end;
-            let after = if after > tol { after } else { 0.0 };
-            self.sample_probes(self.probe_pending - after);
-            let mut readings = Vec::new();
-            self.probes.take(&mut readings);
-            self.probe_rows.push((self.probe_row_end, readings));
-            self.probe_row_index += 1;
-            self.probe_row_end = self.probe_row_index as Real * interval;
-            if after > 0.0 {
-                self.sample_probes(after);
-            }
-        } else if self.probe_steps == PROBE_STRIDE {
-            self.sample_probes(self.probe_pending);
-        }
-    }
-
-    fn sample_probes(&mut self, weight: Real) {
+    /// The point probes' rows closed since the last call, each the mean
+    /// over its steps (see [`PointProbes`] and [`Scene::probe_interval`]);
+    /// steps since the last boundary close a row now, and with no step
+    /// since the last call (the start of a run) the row holds the
+    /// instantaneous readings.
+    pub fn take_probe_rows(&mut self, out: &mut ProbeRows) {
         let started = Instant::now();
-        let g = self.scene.gravity;
-        self.probes
-            .accumulate(&self.particles, &self.grid, &self.kernel, g, weight);
-        self.probe_pending = 0.0;
-        self.probe_steps = 0;
+        let field = ProbeField {
+            particles: &self.particles,
+            grid: &self.grid,
+            kernel: &self.kernel,
+            gravity: self.scene.gravity,
+        };
+        self.probes.take_rows(&field, self.time, out);
         self.phases.probes += started.elapsed().as_secs_f64();
-    }
-
-    /// The point probes' rows completed since the last call, as (end time,
-    /// one reading per probe of the scene) (see [`PointProbes`] and
-    /// [`Scene::probe_interval`]). Steps since the last row boundary are
-    /// closed into a row at the current time; with no step since the last
-    /// call (the start of a run), the row holds the instantaneous readings.
-    pub fn take_probe_rows(&mut self, out: &mut Vec<(Real, Vec<Option<ProbeReading>>)>) {
-        out.clear();
-        out.append(&mut self.probe_rows);
-        if self.probe_pending > 0.0 {
-            self.sample_probes(self.probe_pending);
-        }
-        if !self.probes.is_fresh() || out.is_empty() {
-            if self.probes.is_fresh() {
-                self.sample_probes(1.0);
-            }
-            let mut readings = Vec::new();
-            self.probes.take(&mut readings);
-            out.push((self.time, readings));
-        }
-        self.probe_row_end = Real::NAN;
     }
 
     /// A fluid particle with almost no fluid around it (a drop in the air,

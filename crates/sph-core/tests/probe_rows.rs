@@ -1,7 +1,7 @@
 //! The probes' rows close at exact multiples of the probe interval, whatever
 //! the step sizes, and the step sequence does not depend on the probes.
 
-use sph_core::{LinearEos, ParticleInit, Periodic, PointProbe, Scene, Simulation, Vec2};
+use sph_core::{LinearEos, ParticleInit, Periodic, PointProbe, ProbeRows, Scene, Simulation, Vec2};
 
 fn still_water(probes: bool) -> Scene {
     let dx = 0.01;
@@ -39,19 +39,18 @@ fn still_water(probes: bool) -> Scene {
 fn rows_end_on_multiples_of_the_interval_and_leave_the_steps_alone() {
     let mut with = Simulation::new(still_water(true)).unwrap();
     let mut without = Simulation::new(still_water(false)).unwrap();
-    let mut rows = Vec::new();
+    let mut rows = ProbeRows::default();
     with.take_probe_rows(&mut rows);
-    assert_eq!(rows.len(), 1, "the start: one instantaneous row");
-    assert_eq!(rows[0].0, 0.0);
+    assert_eq!(rows.times, [0.0], "the start: one instantaneous row");
     let mut times = Vec::new();
     for frame in 1..=3 {
         let t = 0.02 * frame as f64;
         with.advance_to(t).unwrap();
         without.advance_to(t).unwrap();
         with.take_probe_rows(&mut rows);
-        times.extend(rows.iter().map(|r| r.0));
+        times.extend_from_slice(&rows.times);
         // A uniform stream at 0.2 m/s: every row reads it.
-        for (_, r) in &rows {
+        for (_, r) in rows.iter() {
             let r = r[0].unwrap();
             assert!((r.vel.x - 0.2).abs() < 1e-9 && r.wet == 1.0, "{r:?}");
         }

@@ -33,7 +33,7 @@ use anyhow::Result;
 use arrow::array::{ArrayRef, Float64Array};
 use arrow::datatypes::{DataType, Field, Schema};
 use arrow::record_batch::RecordBatch;
-use sph_core::{ProbeReading, Simulation};
+use sph_core::{ProbeReading, ProbeRows, Simulation};
 
 use crate::parted::{units_metadata, PartedWriter};
 
@@ -54,7 +54,7 @@ type Column = dyn Fn(&[Option<ProbeReading>], usize) -> Option<f64>;
 pub struct BedWriter {
     out: PartedWriter,
     stations: Vec<f64>,
-    rows: Vec<(f64, Vec<Option<ProbeReading>>)>,
+    rows: ProbeRows,
 }
 
 impl BedWriter {
@@ -77,7 +77,7 @@ impl BedWriter {
         Ok(Self {
             out: PartedWriter::create(path, Arc::new(Schema::new(fields)), metadata, keep_parts)?,
             stations: stations.to_vec(),
-            rows: Vec::new(),
+            rows: ProbeRows::default(),
         })
     }
 
@@ -86,7 +86,7 @@ impl BedWriter {
         sim.take_probe_rows(&mut self.rows);
         let n = self.stations.len();
         let rows = &self.rows;
-        debug_assert!(rows.iter().all(|(_, r)| r.len() == 2 * n));
+        debug_assert_eq!(rows.readings.len(), 2 * n * rows.times.len());
         let each = |f: &Column| -> ArrayRef {
             Arc::new(Float64Array::from_iter(
                 rows.iter().flat_map(|(_, r)| (0..n).map(move |k| f(r, k))),
@@ -94,10 +94,10 @@ impl BedWriter {
         };
         let columns: Vec<ArrayRef> = vec![
             Arc::new(Float64Array::from_iter_values(
-                rows.iter().flat_map(|(t, _)| std::iter::repeat_n(*t, n)),
+                rows.times.iter().flat_map(|t| std::iter::repeat_n(*t, n)),
             )),
             Arc::new(Float64Array::from_iter_values(
-                rows.iter().flat_map(|_| self.stations.iter().copied()),
+                rows.times.iter().flat_map(|_| self.stations.iter().copied()),
             )),
             each(&|r, k| r[2 * k].map(|q| q.p)),
             each(&|r, k| r[2 * k + 1].map(|q| q.vel.x)),

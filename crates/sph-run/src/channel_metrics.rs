@@ -80,18 +80,10 @@ pub fn toe(f: &Frame, dx: f64, bed: impl Fn(f64) -> f64, y1: f64, yt: f64, x_end
 pub fn friction_depth(y1: f64, v1: f64, nu: f64, x: f64) -> f64 {
     const G: f64 = 9.81;
     let q = y1 * v1;
-    const KAPPA: f64 = 0.41;
-    const E: f64 = 9.0;
-    let nu = nu.max(1e-9);
-    // Newton on s (ln(E y s / nu) - 1) = kappa u, from below the root.
-    let u_tau = |u: f64, y: f64| {
-        let mut s = 0.01 * u;
-        for _ in 0..40 {
-            let l = (E * y * s / nu).ln() - 1.0;
-            s -= (s * l - KAPPA * u) / (l + 1.0);
-        }
-        s
-    };
+    // The depth mean of the log law, (ln(E y u_tau / nu) - 1) / kappa, is
+    // the log law itself at y / e: the wall function's friction velocity.
+    let wall = sph_core::WallFunction::smooth(nu, y1);
+    let u_tau = |u: f64, y: f64| wall.friction_velocity(u, y / std::f64::consts::E);
     let slope = |y: f64| {
         let u = q / y;
         let ut = u_tau(u, y);
