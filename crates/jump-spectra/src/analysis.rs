@@ -208,16 +208,17 @@ pub fn analyse(probes: &Probes, options: &Options) -> Result<Analysis> {
                 s.key
             )),
             Some(h) => {
-                if h.overlaps_fundamental(&spectrum) {
+                let overlaps = h.overlaps_fundamental(&spectrum);
+                if overlaps {
                     notes.push(format!(
-                        "series {}: peak at {} Hz is only {:.1} cycles in the record (df = {} Hz); A2/A1 and A3/A1 overlap the main peak and are unreliable",
+                        "series {}: peak at {} Hz is only {:.1} cycles in the record (df = {} Hz); the harmonic windows that reach into the main peak give NaN ratios",
                         s.key,
                         h.fundamental.frequency,
                         h.fundamental.frequency / spectrum.df,
                         spectrum.df
                     ));
                 }
-                if h.second.is_none() || h.third.is_none() {
+                if !overlaps && (h.second.is_none() || h.third.is_none()) {
                     notes.push(format!(
                         "series {}: 2 or 3 x peak_f ({} Hz) lies above the Nyquist frequency {} Hz; that ratio is NaN",
                         s.key,

@@ -26,7 +26,11 @@
 //! (interpolation may use bins just outside the search window), so that
 //! `A2/A1` and `A3/A1` do not depend on where each harmonic falls relative to
 //! the bin grid. A window that lies wholly beyond the Nyquist frequency
-//! gives no harmonic (`None`).
+//! gives no harmonic (`None`), and so does a window that reaches into the
+//! main lobe of the fundamental (a record with only one or two cycles of the
+//! dominant period): the largest bin there is the fundamental's own skirt,
+//! and a ratio read from it (it came out as exactly 1.00 for a peak in bin
+//! 1) says nothing about the wave's shape.
 
 use crate::spectrum::Spectrum;
 
@@ -74,11 +78,17 @@ impl Harmonics {
 
     /// True when the search window of the second harmonic reaches into the
     /// main lobe of the fundamental, i.e. the record holds too few cycles for
-    /// the ratios to mean much.
+    /// the ratios to mean anything (both are then NaN, see [`harmonic_peak`]).
     pub fn overlaps_fundamental(&self, spectrum: &Spectrum) -> bool {
-        let m = self.fundamental.frequency / spectrum.df;
-        2.0 * m - HARMONIC_SEARCH_BINS < m + spectrum.window.main_lobe_half_width()
+        window_overlaps_fundamental(spectrum, self.fundamental.frequency, 2)
     }
+}
+
+/// True when the search window of harmonic `h` starts inside the main lobe
+/// of the fundamental at `fundamental_hz`.
+fn window_overlaps_fundamental(spectrum: &Spectrum, fundamental_hz: f64, h: u32) -> bool {
+    let m = fundamental_hz / spectrum.df;
+    f64::from(h) * m - HARMONIC_SEARCH_BINS < m + spectrum.window.main_lobe_half_width()
 }
 
 /// Refines the peak at bin `k` (see the module documentation).
@@ -109,8 +119,13 @@ pub fn dominant_peak(spectrum: &Spectrum) -> Option<Peak> {
 }
 
 /// The `h`-th harmonic of `fundamental_hz`: the largest bin within
-/// +-[`HARMONIC_SEARCH_BINS`] of `h * fundamental_hz`, refined.
+/// +-[`HARMONIC_SEARCH_BINS`] of `h * fundamental_hz`, refined; `None` when
+/// that window lies beyond the Nyquist frequency or reaches into the
+/// fundamental's main lobe.
 pub fn harmonic_peak(spectrum: &Spectrum, fundamental_hz: f64, h: u32) -> Option<Peak> {
+    if window_overlaps_fundamental(spectrum, fundamental_hz, h) {
+        return None;
+    }
     let centre = f64::from(h) * fundamental_hz / spectrum.df;
     let lo = (centre - HARMONIC_SEARCH_BINS).ceil().max(1.0);
     let hi = (centre + HARMONIC_SEARCH_BINS).floor().min(spectrum.len() as f64 - 1.0);
@@ -241,7 +256,26 @@ mod tests {
         let (n, dt) = (64, 1.0);
         let x = waves(n, dt, &[(2.0 / 64.0, 1.0, 0.0)]);
         let s = amplitude_spectrum(&x, dt, Window::Hann);
-        assert!(harmonics(&s).unwrap().overlaps_fundamental(&s));
+        let h = harmonics(&s).unwrap();
+        assert!(h.overlaps_fundamental(&s));
+        // Two cycles in the record: 2 f sits at bin 4, inside the Hann main
+        // lobe (bins 0..4) of the fundamental, so A2/A1 is NaN, not the
+        // fundamental's skirt; 3 f at bin 6 clears it.
+        assert!(h.second.is_none() && h.ratio2().is_nan());
+        assert!(h.third.is_some());
+    }
+
+    #[test]
+    fn a_peak_in_the_first_bin_has_no_harmonics() {
+        // A slow drift over the record puts the dominant peak in bin 1; the
+        // windows of 2 f and 3 f (bins 0.5..3.5 and 1.5..4.5) both overlap its
+        // main lobe and used to return the lobe itself (A2/A1 = 1.00).
+        let n = 512;
+        let x: Vec<f64> = (0..n).map(|i| i as f64 / n as f64).collect();
+        let s = amplitude_spectrum(&x, 1.0, Window::Hann);
+        let h = harmonics(&s).unwrap();
+        assert_eq!(h.fundamental.bin, 1);
+        assert!(h.ratio2().is_nan() && h.ratio3().is_nan());
     }
 
     proptest! {
