@@ -88,8 +88,12 @@ $(RUNS)/%/probes.parquet: $(RUNS)/%/frames.parquet
 	$(RELEASE)/jump-probe $< -o $@ --spin-up $(SPIN_UP) \
 	  $$([ -f $(RUNS)/$*/bed.parquet ] && echo --bed $(RUNS)/$*/bed.parquet)
 
+# The dominant peaks are searched in 0-2 Hz, the band of the paper's spectra:
+# above it the weakly compressible channel rings at its acoustic modes
+# (c0 / 4L = 3.75 Hz between the velocity inflow and the pressure outflow).
+PEAK_MAX_HZ ?= 2
 $(RUNS)/%/stats.parquet: $(RUNS)/%/probes.parquet
-	$(RELEASE)/jump-spectra $< -o $(RUNS)/$*
+	$(RELEASE)/jump-spectra $< -o $(RUNS)/$* --max-frequency $(PEAK_MAX_HZ)
 
 $(PAPER)/%/pressure.svg: $(RUNS)/%/probes.parquet
 	$(RELEASE)/jump-chart series $< -o $(PAPER)/$* --title $*

@@ -29,6 +29,13 @@ pub struct Options {
     pub spin_up: Option<f64>,
     /// Taper applied before the FFT.
     pub window: Window,
+    /// The dominant peak is searched at or below this frequency \[Hz\]
+    /// (`None`: up to Nyquist). The spectra are written in full and the
+    /// harmonics may lie above it. A weakly compressible channel rings at
+    /// its acoustic modes (c0 / 4L = 3.75 Hz for c0 = 30 m/s over 2 m between
+    /// a velocity inflow and a pressure outflow), which a band limit keeps
+    /// out of `peak_f`; the paper's spectra span 0-2 Hz.
+    pub max_frequency: Option<f64>,
 }
 
 /// Where the spin-up that was used came from.
@@ -90,6 +97,8 @@ pub struct Analysis {
     pub spin_up: f64,
     pub spin_up_source: SpinUpSource,
     pub window: Window,
+    /// Upper end of the dominant-peak search \[Hz\] (`None`: Nyquist).
+    pub max_frequency: Option<f64>,
     /// Sorted by series key.
     pub series: Vec<SeriesResult>,
     /// Sorted by `d` (null first).
@@ -135,6 +144,14 @@ pub fn analyse(probes: &Probes, options: &Options) -> Result<Analysis> {
             None => (0.0, SpinUpSource::Default),
         },
     };
+
+    if let Some(f) = options.max_frequency {
+        if !(f.is_finite() && f > 0.0) {
+            return Err(Error::InvalidOption(format!(
+                "--max-frequency must be a finite frequency > 0 Hz, got {f}"
+            )));
+        }
+    }
 
     let mut notes = Vec::new();
     if probes.dropped_values > 0 {
@@ -201,7 +218,7 @@ pub fn analyse(probes: &Probes, options: &Options) -> Result<Analysis> {
             ));
         }
         let spectrum = amplitude_spectrum(&uniform.value, uniform.dt, options.window);
-        let h = harmonics(&spectrum);
+        let h = harmonics(&spectrum, options.max_frequency);
         match &h {
             None => notes.push(format!(
                 "series {}: constant after spin-up; peak_f and the harmonic ratios are NaN",
@@ -247,6 +264,7 @@ pub fn analyse(probes: &Probes, options: &Options) -> Result<Analysis> {
         spin_up,
         spin_up_source,
         window: options.window,
+        max_frequency: options.max_frequency,
         series: results,
         correlations,
         notes,
@@ -403,6 +421,10 @@ impl Analysis {
             ("spin_up", self.spin_up.to_string()),
             ("spin_up_source", self.spin_up_source.describe().to_string()),
             ("window", self.window.name().to_string()),
+            (
+                "peak_search_max_hz",
+                self.max_frequency.map_or_else(|| "nyquist".to_string(), |f| f.to_string()),
+            ),
             ("amplitude_correction", correction.to_string()),
             ("df", df),
             (
@@ -529,6 +551,7 @@ mod tests {
         let options = Options {
             spin_up: Some(1000.0),
             window: Window::Hann,
+            max_frequency: None,
         };
         let msg = analyse(&probes, &options).unwrap_err().to_string();
         assert!(
@@ -539,12 +562,14 @@ mod tests {
         let options = Options {
             spin_up: Some(-1.0),
             window: Window::Hann,
+            max_frequency: None,
         };
         assert!(matches!(analyse(&probes, &options), Err(Error::InvalidOption(_))));
 
         let options = Options {
             spin_up: Some(0.0),
             window: Window::Rectangular,
+            max_frequency: None,
         };
         let a = analyse(&probes, &options).unwrap();
         assert_eq!(a.spin_up_source, SpinUpSource::Option);

@@ -1,7 +1,8 @@
 //! Dominant peak and harmonic ratios of an amplitude spectrum.
 //!
 //! **Dominant peak.** The bin `k >= 1` with the largest amplitude (DC
-//! excluded; the first one on ties). Its position is refined by fitting a
+//! excluded; the first one on ties), among the bins at or below an optional
+//! upper frequency (the search band; the harmonics are not limited by it). Its position is refined by fitting a
 //! parabola through the *natural log* of the amplitudes of bins `k-1, k,
 //! k+1` (Gaussian interpolation), which for the Hann window places a sine to
 //! within 0.02 bin, against 0.1 bin for a parabola through the linear
@@ -111,10 +112,15 @@ pub fn refine(spectrum: &Spectrum, k: usize) -> Peak {
     }
 }
 
-/// The dominant peak, or `None` when the spectrum has no bin above DC or is
-/// zero everywhere above DC.
-pub fn dominant_peak(spectrum: &Spectrum) -> Option<Peak> {
-    let k = argmax(&spectrum.amplitude, 1, spectrum.len().checked_sub(1)?)?;
+/// The dominant peak at or below `max_hz` (`None`: up to Nyquist), or
+/// `None` when the band has no bin above DC or is zero everywhere above DC.
+pub fn dominant_peak(spectrum: &Spectrum, max_hz: Option<f64>) -> Option<Peak> {
+    let mut hi = spectrum.len().checked_sub(1)?;
+    if let Some(f) = max_hz {
+        // Floor with a tolerance, so that a band edge on a bin keeps that bin.
+        hi = hi.min((f / spectrum.df + 1e-9).floor() as usize);
+    }
+    let k = argmax(&spectrum.amplitude, 1, hi)?;
     (spectrum.amplitude[k] > 0.0).then(|| refine(spectrum, k))
 }
 
@@ -136,9 +142,9 @@ pub fn harmonic_peak(spectrum: &Spectrum, fundamental_hz: f64, h: u32) -> Option
     Some(refine(spectrum, k))
 }
 
-/// Dominant peak and its 2nd and 3rd harmonics.
-pub fn harmonics(spectrum: &Spectrum) -> Option<Harmonics> {
-    let fundamental = dominant_peak(spectrum)?;
+/// Dominant peak (at or below `max_hz`) and its 2nd and 3rd harmonics.
+pub fn harmonics(spectrum: &Spectrum, max_hz: Option<f64>) -> Option<Harmonics> {
+    let fundamental = dominant_peak(spectrum, max_hz)?;
     Some(Harmonics {
         fundamental,
         second: harmonic_peak(spectrum, fundamental.frequency, 2),
@@ -199,9 +205,26 @@ mod tests {
             assert!((p.frequency - f).abs() < s.df, "f {f}: got {}", p.frequency);
             assert!((p.amplitude - a).abs() < 0.02 * a, "A {a}: got {}", p.amplitude);
         }
-        let dominant = dominant_peak(&s).unwrap();
+        let dominant = dominant_peak(&s, None).unwrap();
         assert!((dominant.frequency - 0.1013).abs() < 0.1 * s.df);
         assert!((dominant.amplitude - 0.05).abs() < 0.01 * 0.05);
+    }
+
+    #[test]
+    fn the_search_band_keeps_an_acoustic_ring_out_of_the_dominant_peak() {
+        // A slow 0.1 Hz oscillation under a stronger 3.7 Hz ring (the
+        // channel's quarter-wave acoustic mode): the full band picks the
+        // ring, a 0-2 Hz band the oscillation, whose harmonics are still
+        // searched above the band edge.
+        let (n, dt) = (4000, 0.02);
+        let x = waves(n, dt, &[(0.1013, 0.01, 0.0), (0.2026, 0.002, 0.5), (3.71, 0.05, 1.0)]);
+        let s = amplitude_spectrum(&x, dt, Window::Hann);
+        assert!((dominant_peak(&s, None).unwrap().frequency - 3.71).abs() < s.df);
+        let h = harmonics(&s, Some(2.0)).unwrap();
+        assert!((h.fundamental.frequency - 0.1013).abs() < s.df);
+        assert!((h.ratio2() - 0.2).abs() < 0.02 * 0.2, "A2/A1 {}", h.ratio2());
+        // A band below the first bin holds no peak.
+        assert!(dominant_peak(&s, Some(0.5 * s.df)).is_none());
     }
 
     #[test]
@@ -211,7 +234,7 @@ mod tests {
         let df = 1.0 / (n as f64 * dt);
         let x = waves(n, dt, &[(50.4 * df, 1.0, 0.0)]);
         let s = amplitude_spectrum(&x, dt, Window::Hann);
-        let p = dominant_peak(&s).unwrap();
+        let p = dominant_peak(&s, None).unwrap();
         assert_eq!(p.bin, 50);
         assert!((p.offset - 0.4).abs() < 0.02, "{}", p.offset);
         assert!((s.amplitude[50] - 0.90).abs() < 0.01, "{}", s.amplitude[50]);
@@ -226,7 +249,7 @@ mod tests {
             let (f, a1) = (0.1037, 0.04);
             let x = waves(n, dt, &[(f, a1, 0.0), (2.0 * f, r2 * a1, 0.7), (3.0 * f, r3 * a1, 1.9)]);
             let s = amplitude_spectrum(&x, dt, Window::Hann);
-            let h = harmonics(&s).unwrap();
+            let h = harmonics(&s, None).unwrap();
             assert!((h.fundamental.frequency - f).abs() < s.df);
             assert!((h.fundamental.amplitude - a1).abs() < 0.02 * a1);
             assert!((h.ratio2() - r2).abs() < 0.02 * r2, "A2/A1 {r2}: {}", h.ratio2());
@@ -240,7 +263,7 @@ mod tests {
         // Fundamental at 0.4 fs: 2f and 3f lie above the Nyquist frequency.
         let (n, dt) = (1000, 1.0);
         let x = waves(n, dt, &[(0.4, 1.0, 0.0)]);
-        let h = harmonics(&amplitude_spectrum(&x, dt, Window::Hann)).unwrap();
+        let h = harmonics(&amplitude_spectrum(&x, dt, Window::Hann), None).unwrap();
         assert!(h.second.is_none() && h.third.is_none());
         assert!(h.ratio2().is_nan() && h.ratio3().is_nan());
     }
@@ -248,7 +271,7 @@ mod tests {
     #[test]
     fn zero_spectrum_has_no_peak() {
         let s = amplitude_spectrum(&[1.0; 16], 1.0, Window::Hann);
-        assert!(dominant_peak(&s).is_none());
+        assert!(dominant_peak(&s, None).is_none());
     }
 
     #[test]
@@ -256,7 +279,7 @@ mod tests {
         let (n, dt) = (64, 1.0);
         let x = waves(n, dt, &[(2.0 / 64.0, 1.0, 0.0)]);
         let s = amplitude_spectrum(&x, dt, Window::Hann);
-        let h = harmonics(&s).unwrap();
+        let h = harmonics(&s, None).unwrap();
         assert!(h.overlaps_fundamental(&s));
         // Two cycles in the record: 2 f sits at bin 4, inside the Hann main
         // lobe (bins 0..4) of the fundamental, so A2/A1 is NaN, not the
@@ -273,7 +296,7 @@ mod tests {
         let n = 512;
         let x: Vec<f64> = (0..n).map(|i| i as f64 / n as f64).collect();
         let s = amplitude_spectrum(&x, 1.0, Window::Hann);
-        let h = harmonics(&s).unwrap();
+        let h = harmonics(&s, None).unwrap();
         assert_eq!(h.fundamental.bin, 1);
         assert!(h.ratio2().is_nan() && h.ratio3().is_nan());
     }
@@ -297,7 +320,7 @@ mod tests {
                 .map(|v| v + mean)
                 .collect();
             let s = amplitude_spectrum(&x, dt, Window::Hann);
-            let p = dominant_peak(&s).unwrap();
+            let p = dominant_peak(&s, None).unwrap();
             prop_assert!((p.frequency - f).abs() < s.df);
             prop_assert!((p.amplitude - amplitude).abs() < 0.02 * amplitude);
         }

@@ -1,4 +1,4 @@
-//! `jump-spectra PROBES.parquet -o DIR [--spin-up SECONDS] [--window hann|none]`
+//! `jump-spectra PROBES.parquet -o DIR [--spin-up SECONDS] [--window hann|none] [--max-frequency HZ]`
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -46,6 +46,14 @@ struct Cli {
     /// 1/2 divided out) or `none` (rectangular).
     #[arg(long, value_enum, default_value_t = WindowArg::Hann)]
     window: WindowArg,
+
+    /// Search the dominant peak (peak_f, A1) at or below HZ only; the
+    /// spectra are written in full and A2, A3 may lie above HZ. Default:
+    /// up to the Nyquist frequency. The paper's spectra span 0-2 Hz; a
+    /// weakly compressible channel also rings at its acoustic modes
+    /// (c0 / 4L, 3.75 Hz for T1), which a limit of 2 keeps out of peak_f.
+    #[arg(long, value_name = "HZ")]
+    max_frequency: Option<f64>,
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -78,6 +86,7 @@ fn real_main(cli: &Cli) -> Result<()> {
     let options = Options {
         spin_up: cli.spin_up,
         window: cli.window.into(),
+        max_frequency: cli.max_frequency,
     };
     let report = run(&cli.probes, &cli.out_dir, &options)?;
     let a = &report.analysis;

@@ -153,6 +153,7 @@ fn help_documents_the_options() {
         "--out-dir",
         "--spin-up",
         "--window",
+        "--max-frequency",
         "hann",
         "none",
         "df = 1/T",
@@ -207,6 +208,32 @@ fn window_none_and_explicit_spin_up() {
     assert_eq!(metadata["spin_up_source"], "--spin-up");
     let df: f64 = metadata["df"].parse().unwrap();
     assert!((df - 1.0 / 180.0).abs() < 1e-15, "{df}");
+}
+
+#[test]
+fn max_frequency_bounds_the_peak_search() {
+    let (_dir, input, out) = setup(false);
+    let args = |hz: &str| {
+        let mut a = vec![input.as_os_str().to_owned(), "-o".into(), out.as_os_str().to_owned()];
+        a.push(format!("--max-frequency={hz}").into());
+        a
+    };
+    let o = binary().args(args("0.5")).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (rows, metadata) = read_stats(&out.join("stats.parquet"));
+    assert_eq!(metadata["peak_search_max_hz"], "0.5");
+    // v is a 0.84 Hz sine: outside the band, so its peak is not it.
+    assert!(stat(&rows, "peak_f", "v", Some(0.07)) <= 0.5);
+    // eta_up's 0.1 Hz wave is inside; its harmonics at 0.2 and 0.3 Hz too.
+    assert!((stat(&rows, "peak_f", "eta_up", None) - 0.1).abs() < 0.005);
+    assert!((stat(&rows, "A3/A1", "eta_up", None) - 0.35).abs() < 0.02 * 0.35);
+    for bad in ["0", "-1", "nan"] {
+        let o = binary().args(args(bad)).output().unwrap();
+        assert!(!o.status.success(), "--max-frequency {bad} accepted");
+        let stderr = String::from_utf8(o.stderr).unwrap();
+        assert_eq!(stderr.lines().count(), 1, "{stderr}");
+        assert!(stderr.contains("--max-frequency"), "{stderr}");
+    }
 }
 
 #[test]
