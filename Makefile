@@ -89,8 +89,8 @@ $(RUNS)/%/probes.parquet: $(RUNS)/%/frames.parquet
 	  $$([ -f $(RUNS)/$*/bed.parquet ] && echo --bed $(RUNS)/$*/bed.parquet)
 
 # The dominant peaks are searched in 0-2 Hz, the band of the paper's spectra:
-# above it the weakly compressible channel rings at its acoustic modes
-# (c0 / 4L = 3.75 Hz between the velocity inflow and the pressure outflow).
+# above it the bed pressure of the weakly compressible channel is broadband
+# acoustic noise (T4, T6 at 50 Hz: 30-90 Pa per bin from 2 to 25 Hz).
 PEAK_MAX_HZ ?= 2
 $(RUNS)/%/stats.parquet: $(RUNS)/%/probes.parquet
 	$(RELEASE)/jump-spectra $< -o $(RUNS)/$* --max-frequency $(PEAK_MAX_HZ)

@@ -31,10 +31,10 @@ pub struct Options {
     pub window: Window,
     /// The dominant peak is searched at or below this frequency \[Hz\]
     /// (`None`: up to Nyquist). The spectra are written in full and the
-    /// harmonics may lie above it. A weakly compressible channel rings at
-    /// its acoustic modes (c0 / 4L = 3.75 Hz for c0 = 30 m/s over 2 m between
-    /// a velocity inflow and a pressure outflow), which a band limit keeps
-    /// out of `peak_f`; the paper's spectra span 0-2 Hz.
+    /// harmonics may lie above it. The paper's spectra span 0-2 Hz; above
+    /// that, the bed pressure of a weakly compressible channel is acoustic
+    /// noise with no single mode (T4, T6 at 50 Hz: 30-90 Pa per bin from 2
+    /// to 25 Hz), whose largest bin would otherwise be `peak_f`.
     pub max_frequency: Option<f64>,
 }
 

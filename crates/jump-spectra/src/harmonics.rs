@@ -211,10 +211,10 @@ mod tests {
     }
 
     #[test]
-    fn the_search_band_keeps_an_acoustic_ring_out_of_the_dominant_peak() {
-        // A slow 0.1 Hz oscillation under a stronger 3.7 Hz ring (the
-        // channel's quarter-wave acoustic mode): the full band picks the
-        // ring, a 0-2 Hz band the oscillation, whose harmonics are still
+    fn the_search_band_keeps_acoustic_noise_out_of_the_dominant_peak() {
+        // A slow 0.1 Hz oscillation under a stronger 3.7 Hz tone (acoustic
+        // noise of the weakly compressible fluid): the full band picks the
+        // tone, a 0-2 Hz band the oscillation, whose harmonics are still
         // searched above the band edge.
         let (n, dt) = (4000, 0.02);
         let x = waves(n, dt, &[(0.1013, 0.01, 0.0), (0.2026, 0.002, 0.5), (3.71, 0.05, 1.0)]);

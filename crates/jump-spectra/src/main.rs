@@ -50,8 +50,8 @@ struct Cli {
     /// Search the dominant peak (peak_f, A1) at or below HZ only; the
     /// spectra are written in full and A2, A3 may lie above HZ. Default:
     /// up to the Nyquist frequency. The paper's spectra span 0-2 Hz; a
-    /// weakly compressible channel also rings at its acoustic modes
-    /// (c0 / 4L, 3.75 Hz for T1), which a limit of 2 keeps out of peak_f.
+    /// weakly compressible channel's bed pressure is acoustic noise above
+    /// that, which a limit of 2 keeps out of peak_f.
     #[arg(long, value_name = "HZ")]
     max_frequency: Option<f64>,
 }
