@@ -5,8 +5,14 @@
 //! in metres at equal scale.
 //!
 //! The scale is the same for every snapshot (`--vort-range`, default
-//! +-30 1/s) so that snapshots compare; values beyond it saturate.
+//! +-30 1/s) so that snapshots compare; values beyond it saturate. A
+//! particle takes the colour of its cell of the colour bar (64 cells), so
+//! the bar reads exactly, and the dots of one cell are one `<path>` of
+//! zero-length round-capped strokes: about 12 bytes a particle, against
+//! 95 for a `<circle>` (a T4 snapshot: 280 kB -> about 40 kB).
 
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use plotters::prelude::*;
@@ -102,14 +108,37 @@ fn figure_height(x: &std::ops::Range<f64>, y: &std::ops::Range<f64>) -> u32 {
     plot_h as u32 + 2 * MARGIN + X_LABEL_AREA + 60
 }
 
+/// The colour-bar cell of `value` on `[-range, range]` (values beyond, and
+/// non-finite ones, go to the end cells and the middle cell).
+pub fn colour_cell(value: f64, range: f64) -> usize {
+    if !value.is_finite() || range <= 0.0 {
+        return COLOUR_BAR_CELLS / 2;
+    }
+    let s = ((value / range).clamp(-1.0, 1.0) + 1.0) * 0.5;
+    ((s * COLOUR_BAR_CELLS as f64) as usize).min(COLOUR_BAR_CELLS - 1)
+}
+
+/// The colour of cell `k`: the scale at the cell's middle.
+pub fn cell_colour(k: usize, range: f64) -> RGBColor {
+    let cell = 2.0 * range / COLOUR_BAR_CELLS as f64;
+    diverging(-range + cell * (k as f64 + 0.5), range)
+}
+
 /// Draws one snapshot as SVG text.
 pub fn snapshot_svg(title: &str, snapshot: &Snapshot, geometry: &Geometry, range: f64) -> Result<String> {
     let (x, y) = extent(snapshot, geometry);
-    render(title, (WIDTH, figure_height(&x, &y)), |area| {
+    // The particles and walls are written as raw SVG (see the module
+    // documentation) and go on top of what plotters draws, walls last.
+    let mut overlay = String::new();
+    let svg = render(title, (WIDTH, figure_height(&x, &y)), |area| {
         let (w, _) = area.dim_in_pixel();
         let (field, bar) = area.split_horizontally(w.saturating_sub(COLOUR_BAR_WIDTH));
-        draw_field(&field, snapshot, geometry, range, x, y)?;
+        overlay = draw_field(&field, snapshot, geometry, range, x, y)?;
         draw_colour_bar(&bar, range)
+    })?;
+    Ok(match svg.rfind("</svg>") {
+        Some(end) => format!("{}{overlay}{}", &svg[..end], &svg[end..]),
+        None => svg,
     })
 }
 
@@ -120,7 +149,7 @@ fn draw_field(
     range: f64,
     x: std::ops::Range<f64>,
     y: std::ops::Range<f64>,
-) -> DrawResult {
+) -> DrawResult<String> {
     let build = |xr: std::ops::Range<f64>, yr: std::ops::Range<f64>| {
         ChartBuilder::on(area)
             .margin(MARGIN)
@@ -148,19 +177,41 @@ fn draw_field(
         .as_ref()
         .and_then(|c| c.spacing)
         .unwrap_or_else(|| estimated_spacing(snapshot));
-    let radius = (0.5 * spacing / per_px).round().clamp(1.0, 8.0) as i32;
-    chart.draw_series(
-        snapshot
-            .x
-            .iter()
-            .zip(&snapshot.y)
-            .zip(&snapshot.vort)
-            .map(|((&px, &py), &w)| Circle::new((px, py), radius, diverging(w, range).filled())),
-    )?;
-    for wall in &geometry.walls {
-        chart.draw_series(LineSeries::new(wall.iter().copied(), WALL_COLOUR.stroke_width(3)))?;
+    let diameter = 2 * (0.5 * spacing / per_px).round().clamp(1.0, 8.0) as i32;
+    let mut cells: BTreeMap<usize, String> = BTreeMap::new();
+    for ((&px, &py), &w) in snapshot.x.iter().zip(&snapshot.y).zip(&snapshot.vort) {
+        let (u, v) = chart.backend_coord(&(px, py));
+        let _ = write!(cells.entry(colour_cell(w, range)).or_default(), "M{u} {v}h0");
     }
-    Ok(())
+    let mut overlay = String::new();
+    for (k, d) in &cells {
+        let _ = write!(
+            overlay,
+            "<path fill=\"none\" stroke=\"{}\" stroke-width=\"{diameter}\" stroke-linecap=\"round\" d=\"{d}\"/>\n",
+            hex(cell_colour(*k, range))
+        );
+    }
+    for wall in &geometry.walls {
+        let points: Vec<String> = wall
+            .iter()
+            .map(|p| {
+                let (u, v) = chart.backend_coord(p);
+                format!("{u},{v}")
+            })
+            .collect();
+        let _ = writeln!(
+            overlay,
+            "<polyline fill=\"none\" stroke=\"{}\" stroke-width=\"3\" points=\"{}\"/>",
+            hex(WALL_COLOUR),
+            points.join(" ")
+        );
+    }
+    Ok(overlay)
+}
+
+/// `#RRGGBB`, as plotters writes colours.
+fn hex(c: RGBColor) -> String {
+    format!("#{:02X}{:02X}{:02X}", c.0, c.1, c.2)
 }
 
 /// A spacing from the particle count when the geometry has none: the side
@@ -196,10 +247,7 @@ fn draw_colour_bar(area: &Area, range: f64) -> DrawResult {
     let cell = 2.0 * range / COLOUR_BAR_CELLS as f64;
     chart.draw_series((0..COLOUR_BAR_CELLS).map(|k| {
         let lo = -range + cell * k as f64;
-        Rectangle::new(
-            [(0.0, lo), (1.0, lo + cell)],
-            diverging(lo + 0.5 * cell, range).filled(),
-        )
+        Rectangle::new([(0.0, lo), (1.0, lo + cell)], cell_colour(k, range).filled())
     }))?;
     Ok(())
 }
@@ -330,11 +378,11 @@ mod tests {
         svg.assert_text("y [m]");
         svg.assert_text("vort [1/s]");
         svg.assert_text("vorticity (clockwise < 0) [1/s]");
-        assert_eq!(svg.count("circle"), 4, "one dot per particle");
-        // vort -30 (the first particle) is the end of the fixed scale; the
-        // colour bar's cells are sampled at their middles, so never quite.
-        assert_eq!(svg.count_coloured(RGBColor(5, 48, 97)), 1);
-        assert_eq!(svg.count_coloured(diverging(-10.0, 30.0)), 1);
+        assert_eq!(svg.dots(), 4, "one dot per particle");
+        // A particle takes its colour-bar cell's colour: vort -30 (the first
+        // particle) the first cell's, -10 the cell holding -10.
+        assert_eq!(svg.dots_coloured(cell_colour(0, 30.0)), 1);
+        assert_eq!(svg.dots_coloured(cell_colour(colour_cell(-10.0, 30.0), 30.0)), 1);
         assert_eq!(svg.polylines_coloured(WALL_COLOUR), [4]);
         assert!(svg.count("rect") >= COLOUR_BAR_CELLS);
     }

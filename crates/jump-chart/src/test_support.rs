@@ -92,6 +92,27 @@ impl Svg {
         counts
     }
 
+    /// Dots drawn as zero-length strokes: one `M` move in the `d` of a
+    /// `<path>` each.
+    pub fn dots(&self) -> usize {
+        self.dots_where(|_| true)
+    }
+
+    /// Dots (see [`Svg::dots`]) of the stroke `colour`.
+    pub fn dots_coloured(&self, colour: RGBColor) -> usize {
+        let hex = hex(colour);
+        self.dots_where(|n| n.attribute("stroke") == Some(&hex))
+    }
+
+    fn dots_where(&self, keep: impl Fn(&roxmltree::Node) -> bool) -> usize {
+        self.with_doc(|d| {
+            d.descendants()
+                .filter(|n| n.has_tag_name("path") && keep(n))
+                .map(|n| n.attribute("d").unwrap_or("").matches('M').count())
+                .sum()
+        })
+    }
+
     /// Elements whose fill or stroke is `colour`.
     pub fn count_coloured(&self, colour: RGBColor) -> usize {
         let hex = hex(colour);

@@ -323,7 +323,8 @@ fn snapshots_draw_the_nearest_frames_and_check_the_range() {
     );
     let svg = std::fs::read_to_string(out_dir.join("vorticity_t9s.svg")).unwrap();
     assert!(svg.contains("<title>vorticity at t = 10.00 s</title>"));
-    assert_eq!(svg.matches("<circle").count(), 3);
+    // One dot per particle: a zero-length stroke `M x y h0` in a <path>.
+    assert_eq!(svg.matches("h0").count(), 3);
 
     let out = jump_chart(&["snapshots", f, "--times", "6", "-o", o, "--vort-range", "0"]);
     assert!(!out.status.success());
