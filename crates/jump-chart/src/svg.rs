@@ -119,9 +119,11 @@ pub fn line_panel(area: &Area, axes: &Axes, lines: &[Line]) -> DrawResult {
         .y_label_formatter(&|v| short_number(*v))
         .x_label_formatter(&|v| short_number(*v))
         .draw()?;
+    let columns = chart.plotting_area().dim_in_pixel().0.max(1) as usize;
     for line in lines {
         let colour = line.colour;
-        let drawn = chart.draw_series(LineSeries::new(line.points.iter().copied(), colour.stroke_width(2)))?;
+        let points = envelope(line.points, columns);
+        let drawn = chart.draw_series(LineSeries::new(points, colour.stroke_width(2)))?;
         if lines.len() > 1 {
             drawn
                 .label(line.label.clone())
@@ -137,6 +139,50 @@ pub fn line_panel(area: &Area, axes: &Axes, lines: &[Line]) -> DrawResult {
             .draw()?;
     }
     Ok(())
+}
+
+/// The points of a line as drawn on `columns` pixel columns: unchanged when
+/// there are at most four per column, else, per column of equal x-width,
+/// the first, lowest, highest and last point in x order (M4 decimation).
+/// The drawn polyline is the same to the pixel (every column keeps its
+/// vertical extent and its joins to the neighbouring columns) with at most
+/// 4 points per column: a 70 s bed series at 50 Hz, 3500 points, becomes
+/// at most 4 x the plot width.
+pub fn envelope(points: &[(f64, f64)], columns: usize) -> Vec<(f64, f64)> {
+    let columns = columns.max(1);
+    let x0 = points.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
+    let span = points.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max) - x0;
+    if points.len() <= 4 * columns || !(span.is_finite() && span > 0.0) {
+        return points.to_vec();
+    }
+    let mut out = Vec::with_capacity(4 * columns);
+    let mut i = 0;
+    while i < points.len() {
+        let column = |x: f64| (((x - x0) / span * columns as f64) as usize).min(columns - 1);
+        let c = column(points[i].0);
+        let mut j = i;
+        let (mut lo, mut hi) = (i, i);
+        while j + 1 < points.len() && column(points[j + 1].0) == c {
+            j += 1;
+            if points[j].1 < points[lo].1 {
+                lo = j;
+            }
+            if points[j].1 > points[hi].1 {
+                hi = j;
+            }
+        }
+        let mut keep = [i, lo.min(hi), lo.max(hi), j];
+        keep.sort_unstable();
+        let mut previous = None;
+        for k in keep {
+            if previous != Some(k) {
+                out.push(points[k]);
+                previous = Some(k);
+            }
+        }
+        i = j + 1;
+    }
+    out
 }
 
 /// A tick label without trailing noise: `0.1`, `2`, `1.5e-4`; rounding
@@ -200,6 +246,36 @@ pub fn write_atomic(path: &Path, text: &str) -> Result<PathBuf> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn envelope_keeps_each_columns_extent_and_order() {
+        // 10 000 samples of a fast sine over 100 columns: at most 4 points a
+        // column, in x order, with every column's min and max kept.
+        let pts: Vec<(f64, f64)> = (0..10_000)
+            .map(|i| {
+                let t = f64::from(i) * 0.01;
+                (t, (7.3 * t).sin() + 0.001 * t)
+            })
+            .collect();
+        let out = envelope(&pts, 100);
+        assert!(out.len() <= 400 && out.len() >= 200, "{}", out.len());
+        assert!(out.windows(2).all(|w| w[0].0 < w[1].0));
+        assert_eq!((out[0], *out.last().unwrap()), (pts[0], pts[9999]));
+        let span = pts[9999].0;
+        for c in 0..100 {
+            let inside = |p: &&(f64, f64)| ((p.0 / span * 100.0) as usize).min(99) == c;
+            let extent = |v: &[(f64, f64)]| {
+                v.iter()
+                    .filter(inside)
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                        (lo.min(p.1), hi.max(p.1))
+                    })
+            };
+            assert_eq!(extent(&pts), extent(&out), "column {c}");
+        }
+        // Short lines are left alone.
+        assert_eq!(envelope(&pts[..300], 100), pts[..300].to_vec());
+    }
 
     #[test]
     fn document_title_is_escaped_and_first() {
