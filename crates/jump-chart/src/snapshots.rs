@@ -185,9 +185,9 @@ fn draw_field(
     }
     let mut overlay = String::new();
     for (k, d) in &cells {
-        let _ = write!(
+        let _ = writeln!(
             overlay,
-            "<path fill=\"none\" stroke=\"{}\" stroke-width=\"{diameter}\" stroke-linecap=\"round\" d=\"{d}\"/>\n",
+            "<path fill=\"none\" stroke=\"{}\" stroke-width=\"{diameter}\" stroke-linecap=\"round\" d=\"{d}\"/>",
             hex(cell_colour(*k, range))
         );
     }
