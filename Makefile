@@ -23,7 +23,7 @@ SNAPSHOTS_T4 := 15,18,22,24
 SNAPSHOTS_T6 := 30,40,50,60,70,80
 SNAPSHOTS_DEFAULT := 10,20,30
 
-.PHONY: help build test demo validate stability bench lint clean reproduce-paper reproduce-paper-quick paper-runs paper-report
+.PHONY: help build test demo validate stability bench lint clean reproduce-paper reproduce-paper-quick paper-runs paper-analysis paper-report
 
 help:
 	@echo "make build     release build of the workspace"
@@ -68,20 +68,30 @@ clean:
 # (jump-probe) -> spectra.parquet + stats.parquet (jump-spectra) -> figures
 # in PAPER/C/ (jump-chart); then the regime chart and the report.
 
-reproduce-paper: paper-report
+# The chain runs with -k, so that a case that fails does not hold up the
+# others, and the report is written in any case from what there is (a
+# missing case is "not run", a missing file "not analysed").
+reproduce-paper:
+	-$(MAKE) -k paper-analysis
+	$(MAKE) paper-report
 
 reproduce-paper-quick:
-	$(MAKE) -k reproduce-paper RUNS=runs-quick PAPER=reports/paper-quick SPIN_UP=3 \
+	$(MAKE) reproduce-paper RUNS=runs-quick PAPER=reports/paper-quick SPIN_UP=3 \
 	  SET="--set particles.spacing=0.015 --set time.end=8"
 
 paper-runs: $(foreach c,$(PAPER_CASES),$(RUNS)/$(c)/frames.parquet)
 
-# A run the solver stopped (exit 3) keeps its files for diagnosis, but its
-# frames are renamed so that make does not take the case for done. A run
-# that was killed or interrupted carries on from its checkpoint (--resume).
+# A run the solver stopped with a diagnosis (exit 3, e.g. a particle out of
+# the density band) is a result, not a failure to retry: the stop is
+# deterministic (T3 stopped at the same step, 84.06 s, in two sessions), its
+# frames up to the stop are complete, run.json says why, and the report
+# shows it; it is analysed as far as it ran. Delete RUNS/C to run it again.
+# A run that was killed or interrupted (any other exit) carries on from its
+# checkpoint next time (--resume).
 $(RUNS)/%/frames.parquet: cases/%.toml | build
 	$(RELEASE)/sph-run $< --out $(RUNS)/$* --threads $(THREADS) --resume $(SET) || \
-	  { status=$$?; [ -f $@ ] && mv $@ $(RUNS)/$*/frames.stopped.parquet; exit $$status; }
+	  { status=$$?; [ $$status -eq 3 ] && [ -f $@ ] || exit $$status; \
+	    echo "$*: stopped by the solver ($(RUNS)/$*/run.json, finished); analysed as far as it ran"; }
 
 # p, u, v from the run's time-averaged bed probes (bed.parquet) when it has them.
 $(RUNS)/%/probes.parquet: $(RUNS)/%/frames.parquet
@@ -108,19 +118,19 @@ $(PAPER)/%/snapshots.done: $(RUNS)/%/frames.parquet
 PAPER_FIGURES := $(foreach c,$(PAPER_CASES),$(PAPER)/$(c)/pressure.svg $(PAPER)/$(c)/pressure_spectra.svg \
   $(PAPER)/$(c)/snapshots.done)
 
-$(PAPER)/regime.svg: $(foreach c,$(PAPER_CASES),$(RUNS)/$(c)/probes.parquet)
-	$(RELEASE)/jump-chart regime --runs $(RUNS) -o $@
+paper-analysis: $(PAPER_FIGURES)
 
-$(PAPER)/fig09_T1a_T1b_p26.svg: $(RUNS)/T1/stats.parquet $(RUNS)/T1b/stats.parquet
-	$(RELEASE)/jump-chart compare --label T1a $(RUNS)/T1/spectra.parquet --label T1b $(RUNS)/T1b/spectra.parquet \
-	  --signal p --d 0.26 -o $@
-
-$(PAPER)/resolution_eta_up.svg: $(RUNS)/T1-dx015/stats.parquet $(RUNS)/T1/stats.parquet $(RUNS)/T1-dx005/stats.parquet
-	$(RELEASE)/jump-chart compare --label "spacing 0.015 m" $(RUNS)/T1-dx015/spectra.parquet \
-	  --label "spacing 0.010 m" $(RUNS)/T1/spectra.parquet --label "spacing 0.005 m" $(RUNS)/T1-dx005/spectra.parquet \
-	  --signal eta_up -o $@
-
-paper-report: $(PAPER_FIGURES) $(PAPER)/regime.svg $(PAPER)/fig09_T1a_T1b_p26.svg $(PAPER)/resolution_eta_up.svg
+# The study's figures and the report, from whatever the cases produced.
+# Fig. 9 needs T1 and T1b; the resolution figure takes the spacings that ran.
+paper-report: | build
+	mkdir -p $(PAPER)
+	$(RELEASE)/jump-chart regime --runs $(RUNS) -o $(PAPER)/regime.svg
+	if [ -f $(RUNS)/T1/stats.parquet ] && [ -f $(RUNS)/T1b/stats.parquet ]; then \
+	  $(RELEASE)/jump-chart compare --label T1a $(RUNS)/T1/spectra.parquet --label T1b $(RUNS)/T1b/spectra.parquet \
+	    --signal p --d 0.26 -o $(PAPER)/fig09_T1a_T1b_p26.svg; fi
+	set --; for r in T1-dx015:0.015 T1:0.010 T1-dx005:0.005; do c=$${r%%:*}; \
+	  [ -f $(RUNS)/$$c/stats.parquet ] && set -- "$$@" --label "spacing $${r#*:} m" $(RUNS)/$$c/spectra.parquet; done; \
+	if [ $$# -gt 2 ]; then $(RELEASE)/jump-chart compare "$$@" --signal eta_up -o $(PAPER)/resolution_eta_up.svg; fi
 	$(RELEASE)/jump-chart report --runs $(RUNS) --validation reports/validation/summary.csv -o $(PAPER)
 
 # Keep every intermediate file of the chain (make would delete them otherwise).
