@@ -155,10 +155,10 @@ pub fn envelope(points: &[(f64, f64)], columns: usize) -> Vec<(f64, f64)> {
     if points.len() <= 4 * columns || !(span.is_finite() && span > 0.0) {
         return points.to_vec();
     }
+    let column = |x: f64| (((x - x0) / span * columns as f64) as usize).min(columns - 1);
     let mut out = Vec::with_capacity(4 * columns);
     let mut i = 0;
     while i < points.len() {
-        let column = |x: f64| (((x - x0) / span * columns as f64) as usize).min(columns - 1);
         let c = column(points[i].0);
         let mut j = i;
         let (mut lo, mut hi) = (i, i);

@@ -492,17 +492,24 @@ impl Simulation {
         // Rates at t^{n+1}: the next predictor's, and the next time step's maxima.
         self.rates(true)?;
         if !self.probes.is_empty() {
-            let started = Instant::now();
-            let field = ProbeField {
-                particles: &self.particles,
-                grid: &self.grid,
-                kernel: &self.kernel,
-                gravity: self.scene.gravity,
-            };
-            self.probes.after_step(&field, self.time, dt);
-            self.phases.probes += started.elapsed().as_secs_f64();
+            let time = self.time;
+            self.with_probes(|probes, field| probes.after_step(field, time, dt));
         }
         Ok(())
+    }
+
+    /// Runs `f` on the probes and the field they read, timed as the
+    /// `probes` phase.
+    fn with_probes(&mut self, f: impl FnOnce(&mut PointProbes, &ProbeField)) {
+        let started = Instant::now();
+        let field = ProbeField {
+            particles: &self.particles,
+            grid: &self.grid,
+            kernel: &self.kernel,
+            gravity: self.scene.gravity,
+        };
+        f(&mut self.probes, &field);
+        self.phases.probes += started.elapsed().as_secs_f64();
     }
 
     /// The point probes' rows closed since the last call, each the mean
@@ -511,15 +518,8 @@ impl Simulation {
     /// since the last call (the start of a run) the row holds the
     /// instantaneous readings.
     pub fn take_probe_rows(&mut self, out: &mut ProbeRows) {
-        let started = Instant::now();
-        let field = ProbeField {
-            particles: &self.particles,
-            grid: &self.grid,
-            kernel: &self.kernel,
-            gravity: self.scene.gravity,
-        };
-        self.probes.take_rows(&field, self.time, out);
-        self.phases.probes += started.elapsed().as_secs_f64();
+        let time = self.time;
+        self.with_probes(|probes, field| probes.take_rows(field, time, out));
     }
 
     /// A fluid particle with almost no fluid around it (a drop in the air,
