@@ -1,12 +1,15 @@
 //! Continuity equation with the renormalised kernel gradient (paper Eq. 1):
 //! Drho_i/Dt = sum_j m_j (v_i - v_j) . gradW^_ij.
+//!
+//! A pair's v_ij . gradW_ij is the same seen from j (both factors change
+//! sign), so the symmetric pass gives i m_j times it and j m_i times it; with
+//! renormalisation L_i is applied once per particle to the sum
+//! B_i = sum_j m_j v_ij gradW_ij^T (see `rates`).
 
 use crate::math::{Real, Vec2};
 
-/// Contribution of neighbour j to Drho_i/Dt [kg/m^3/s] with the gradient
-/// `grad` (plain gradW_ij, or L_i gradW_ij; the fused pass applies L_i once
-/// per particle instead, see `rates`).
+/// v_ij . gradW_ij [1/s]: Drho_i/Dt gains m_j times it, Drho_j/Dt m_i times it.
 #[inline]
-pub fn density_rate(mass_j: Real, vel_ij: Vec2, grad_corrected: Vec2) -> Real {
-    mass_j * vel_ij.dot(&grad_corrected)
+pub fn divergence_term(vel_ij: Vec2, grad: Vec2) -> Real {
+    vel_ij.dot(&grad)
 }

@@ -17,10 +17,10 @@
 //! `mixing_length`, `k_epsilon`, `turbulence`; boundaries: `images`,
 //! `ghost_walls`, `wall_function` (log-law shear of a smooth wall behind
 //! free-slip ghosts), `periodic`, `inflow`, `outflow`, `buffers`; the step
-//! loop: `neighbours`, `rates` (the fused pair pass: one neighbour loop per
-//! stage gives the accelerations, the density rate, the XSPH average, the
-//! renormalisation matrix and the velocity gradient the turbulence models
-//! read), `timestep`, `solver`; output: `vorticity`, `point_probes`
+//! loop: `neighbours`, `rates` (the fused pair pass: one loop over each
+//! pair once per stage gives the accelerations, the density rate, the XSPH
+//! average, the renormalisation matrix and the velocity gradient the
+//! turbulence models read), `timestep`, `solver`; output: `vorticity`, `point_probes`
 //! (pressure and velocity at fixed points averaged over every step of an
 //! output interval, free of the acoustic noise a frame samples).
 //!

@@ -1,6 +1,13 @@
 //! Momentum equation (paper Eq. 1): the symmetric, momentum-conserving
 //! pressure term of Monaghan (1992) with the plain kernel gradient, the
 //! laminar viscous term and an optional Monaghan artificial viscosity.
+//!
+//! Each term is written as the coefficient of a pair, which the symmetric
+//! pair pass (`rates`) evaluates once and applies to both particles: the
+//! pressure and artificial viscosity give i the acceleration
+//! -m_j c_ij gradW_ij and j the opposite +m_i c_ij gradW_ij (equal and
+//! opposite forces m_i m_j c_ij gradW_ij); the viscous term gives i
+//! V_j / rho_i mu_ij v_ij and j -V_i / rho_j mu_ij v_ij.
 
 use crate::math::{Real, Vec2};
 
@@ -13,50 +20,37 @@ use crate::math::{Real, Vec2};
 /// viscosity keeps 0.01: its (v . r) / (r^2 + eta^2) grows as 1 / r.)
 pub const VISCOUS_ETA_SQ: Real = 1e-4;
 
-/// Pressure acceleration of i due to j [m/s^2]:
-/// -m_j (p_i/rho_i^2 + p_j/rho_j^2) gradW_ij, with `p_over_rho2` = p/rho^2.
+/// Pressure coefficient of a pair, p_i/rho_i^2 + p_j/rho_j^2, from the
+/// particles' p/rho^2: i gets -m_j c gradW_ij.
 #[inline]
-pub fn pressure_acceleration(mass_j: Real, p_over_rho2_i: Real, p_over_rho2_j: Real, grad: Vec2) -> Vec2 {
-    -mass_j * (p_over_rho2_i + p_over_rho2_j) * grad
+pub fn pressure_coefficient(p_over_rho2_i: Real, p_over_rho2_j: Real) -> Real {
+    p_over_rho2_i + p_over_rho2_j
 }
 
-/// Viscous acceleration of i due to j [m/s^2] (Morris et al. 1997 with the
-/// eddy viscosity of paper Eq. 1):
-/// V_j (mu_i + mu_j) / rho_i F_ij r^2 / (r^2 + eta^2) v_ij, with mu = rho
-/// (nu + nu_T) the dynamic viscosity, V_j = m_j / rho_j, and F the kernel's
-/// gradient factor (gradW = F r, F < 0). `mu_sum` is mu_i + mu_j.
+/// Viscous coefficient of a pair (Morris et al. 1997 with the eddy
+/// viscosity of paper Eq. 1): (mu_i + mu_j) F_ij r^2 / (r^2 + eta^2), with
+/// mu = rho (nu + nu_T) the dynamic viscosity and F the kernel's gradient
+/// factor (gradW = F r, F < 0). i gets V_j / rho_i times it times v_ij.
 #[inline]
-pub fn viscous_acceleration(
-    vol_j: Real,
-    mu_sum: Real,
-    inv_rho_i: Real,
-    r_sq: Real,
-    f: Real,
-    eta_sq: Real,
-    vel_ij: Vec2,
-) -> Vec2 {
-    (vol_j * mu_sum * inv_rho_i * f * r_sq / (r_sq + eta_sq)) * vel_ij
+pub fn viscous_coefficient(mu_sum: Real, r_sq: Real, f: Real, eta_sq: Real) -> Real {
+    mu_sum * f * r_sq / (r_sq + eta_sq)
 }
 
-/// Monaghan (1992) artificial viscosity, active only for approaching pairs:
-/// -m_j Pi_ij gradW_ij with Pi_ij = -alpha c0 h (v_ij.r_ij)/(r_ij^2+0.01h^2) / rho_ij.
+/// Monaghan (1992) artificial viscosity Pi_ij, active only for approaching
+/// pairs: Pi_ij = -alpha c0 h (v_ij.r_ij)/(r_ij^2+0.01h^2) / rho_ij, added to
+/// the pressure coefficient.
 #[inline]
-#[allow(clippy::too_many_arguments)]
-pub fn artificial_viscous_acceleration(
-    mass_j: Real,
+pub fn artificial_viscosity(
     alpha_c0_h: Real,
-    rho_i: Real,
-    rho_j: Real,
+    rho_sum: Real,
     vel_ij: Vec2,
     rij: Vec2,
     r_sq: Real,
     eta_sq: Real,
-    grad: Vec2,
-) -> Vec2 {
+) -> Real {
     // Branch-free (whether a pair approaches is a coin toss the branch
     // predictor loses) and one division:
     // Pi_ij = -2 alpha c0 h min(v.r, 0) / ((r^2 + eta^2)(rho_i + rho_j)).
     let vr = vel_ij.dot(&rij).min(0.0);
-    let pi = -2.0 * alpha_c0_h * vr / ((r_sq + eta_sq) * (rho_i + rho_j));
-    -mass_j * pi * grad
+    -2.0 * alpha_c0_h * vr / ((r_sq + eta_sq) * rho_sum)
 }

@@ -1,10 +1,15 @@
 //! Neighbour search: a uniform cell grid and fixed-stride Verlet lists.
 //!
-//! The grid has cells of the list radius (support 2h plus a skin). Real
+//! The grid has cells of the list radius (support 2h plus a skin), numbered
+//! along the grid's shorter side first (a channel's cells run up each
+//! column of the flow, then to the next column), so that the particles of
+//! neighbouring cells sit close in index as well as in memory once the real
 //! particles are reordered by cell (counting sort, stable, so the order is
-//! deterministic) so that neighbours sit close in memory. Each real particle
-//! then gathers the indices of all particles (images included) within the
-//! list radius from its 3x3 block of cells. The list stays valid until some
+//! deterministic). Each real particle then gathers the indices of all
+//! particles (images included) within the list radius from its 3x3 block of
+//! cells, in ascending order: the neighbours after it in index come last,
+//! which is the half list of the symmetric pair pass, and the list records
+//! how far ahead in index they reach. The list stays valid until some
 //! particle may have moved half the skin; the solver tracks that bound.
 
 use rayon::prelude::*;
@@ -18,6 +23,9 @@ pub struct CellGrid {
     cell: Real,
     nx: usize,
     ny: usize,
+    /// Cells numbered column by column (key = ix ny + iy) when the grid is
+    /// wider than tall, row by row (key = iy nx + ix) otherwise.
+    columns: bool,
     /// `cell_start[c]..cell_start[c + 1]` indexes `entries` for cell `c`.
     cell_start: Vec<u32>,
     /// Particle indices grouped by cell, ascending within a cell.
@@ -50,6 +58,7 @@ impl CellGrid {
         }
         self.nx = nx;
         self.ny = ny;
+        self.columns = nx > ny;
         let ncell = nx * ny;
         let mut keys = std::mem::take(&mut self.keys);
         keys.clear();
@@ -77,9 +86,13 @@ impl CellGrid {
 
     #[inline]
     fn key_unchecked(&self, x: Vec2) -> usize {
-        let ix = ((x.x - self.origin.x) / self.cell) as usize;
-        let iy = ((x.y - self.origin.y) / self.cell) as usize;
-        iy.min(self.ny - 1) * self.nx + ix.min(self.nx - 1)
+        let ix = (((x.x - self.origin.x) / self.cell) as usize).min(self.nx - 1);
+        let iy = (((x.y - self.origin.y) / self.cell) as usize).min(self.ny - 1);
+        if self.columns {
+            ix * self.ny + iy
+        } else {
+            iy * self.nx + ix
+        }
     }
 
     /// Cell key of every particle of the last build.
@@ -98,16 +111,23 @@ impl CellGrid {
     pub fn for_each_near(&self, x: Vec2, mut f: impl FnMut(u32)) {
         let ix = ((x.x - self.origin.x) / self.cell).floor() as isize;
         let iy = ((x.y - self.origin.y) / self.cell).floor() as isize;
-        let x0 = (ix - 1).max(0);
-        let x1 = (ix + 1).min(self.nx as isize - 1);
-        if x0 > x1 {
+        // (major, minor) cell coordinates and counts: cells of one major
+        // line are consecutive keys.
+        let ((ia, na), (ib, nb)) = if self.columns {
+            ((ix, self.nx), (iy, self.ny))
+        } else {
+            ((iy, self.ny), (ix, self.nx))
+        };
+        let b0 = (ib - 1).max(0);
+        let b1 = (ib + 1).min(nb as isize - 1);
+        if b0 > b1 {
             return;
         }
-        let (x0, x1) = (x0 as usize, x1 as usize);
-        for cy in (iy - 1).max(0)..=(iy + 1).min(self.ny as isize - 1) {
-            let row = cy as usize * self.nx;
-            let a = self.cell_start[row + x0] as usize;
-            let b = self.cell_start[row + x1 + 1] as usize;
+        let (b0, b1) = (b0 as usize, b1 as usize);
+        for line in (ia - 1).max(0)..=(ia + 1).min(na as isize - 1) {
+            let first = line as usize * nb;
+            let a = self.cell_start[first + b0] as usize;
+            let b = self.cell_start[first + b1 + 1] as usize;
             for &j in &self.entries[a..b] {
                 f(j);
             }
@@ -130,15 +150,34 @@ fn bounding_box(pos: &[Vec2]) -> Option<(Vec2, Vec2)> {
 pub struct NeighbourList {
     stride: usize,
     counts: Vec<u32>,
+    /// How many of a particle's neighbours come before it in index.
+    lower: Vec<u32>,
     list: Vec<u32>,
+    /// Largest j - i over the listed pairs of two listed particles, j > i.
+    reach: usize,
 }
 
 impl NeighbourList {
-    /// Neighbours of particle `i` (never `i` itself).
+    /// Neighbours of particle `i` (never `i` itself), ascending.
     #[inline]
     pub fn of(&self, i: usize) -> &[u32] {
         let a = i * self.stride;
         &self.list[a..a + self.counts[i] as usize]
+    }
+
+    /// The neighbours of `i` after it in index (the other listed particles
+    /// j > i, then the unlisted ones: images), ascending: every pair of
+    /// listed particles appears in exactly one of these half lists.
+    #[inline]
+    pub fn upper(&self, i: usize) -> &[u32] {
+        let a = i * self.stride;
+        &self.list[a + self.lower[i] as usize..a + self.counts[i] as usize]
+    }
+
+    /// Largest j - i of a pair of listed particles j > i (0 with none): the
+    /// half list of a particle reaches no further ahead among them.
+    pub fn reach(&self) -> usize {
+        self.reach
     }
 
     /// Number of particles with a list.
@@ -158,7 +197,7 @@ impl NeighbourList {
 
     /// Bytes held by the lists.
     pub fn bytes(&self) -> usize {
-        (self.list.capacity() + self.counts.capacity()) * 4
+        (self.list.capacity() + self.counts.capacity() + self.lower.capacity()) * 4
     }
 
     /// Rebuild the lists of particles `0..n` against all of `pos`, radius
@@ -173,14 +212,16 @@ impl NeighbourList {
             let stride = self.stride;
             self.counts.clear();
             self.counts.resize(n, 0);
+            self.lower.clear();
+            self.lower.resize(n, 0);
             self.list.clear();
             self.list.resize(n * stride, 0);
-            let overflow = self
+            let (overflow, reach) = self
                 .list
                 .par_chunks_mut(stride)
-                .zip(self.counts.par_iter_mut())
+                .zip(self.counts.par_iter_mut().zip(self.lower.par_iter_mut()))
                 .enumerate()
-                .map(|(i, (slots, count))| {
+                .map(|(i, (slots, (count, lower)))| {
                     let xi = pos[i];
                     let mut c = 0usize;
                     let mut over = 0usize;
@@ -196,11 +237,21 @@ impl NeighbourList {
                         }
                     });
                     *count = c as u32;
-                    c + over
+                    let listed = &mut slots[..c];
+                    listed.sort_unstable();
+                    let below = listed.partition_point(|&j| (j as usize) < i);
+                    *lower = below as u32;
+                    let ahead = listed.partition_point(|&j| (j as usize) < n);
+                    let reach = if ahead > below {
+                        listed[ahead - 1] as usize - i
+                    } else {
+                        0
+                    };
+                    (c + over, reach)
                 })
-                .max()
-                .unwrap_or(0);
+                .reduce(|| (0, 0), |a, b| (a.0.max(b.0), a.1.max(b.1)));
             if overflow <= stride {
+                self.reach = reach;
                 return;
             }
             self.stride = overflow + overflow / 4 + 4;
@@ -225,13 +276,19 @@ mod tests {
             let n = pos.len() / 2 + 1;
             nl.build(&grid, &pos, n, radius, 4);
             for i in 0..n {
-                let mut got: Vec<u32> = nl.of(i).to_vec();
-                got.sort_unstable();
+                let got: Vec<u32> = nl.of(i).to_vec();
                 let want: Vec<u32> = (0..pos.len() as u32)
                     .filter(|&j| j as usize != i && (pos[i] - pos[j as usize]).norm_squared() < radius * radius)
                     .collect();
-                prop_assert_eq!(got, want);
+                prop_assert_eq!(&got, &want);
+                let upper: Vec<u32> = want.iter().copied().filter(|&j| j as usize > i).collect();
+                prop_assert_eq!(nl.upper(i).to_vec(), upper);
+                for &j in nl.upper(i).iter().filter(|&&j| (j as usize) < n) {
+                    prop_assert!(j as usize - i <= nl.reach());
+                }
             }
+            let reached = (0..n).any(|i| nl.upper(i).iter().any(|&j| j as usize == i + nl.reach()));
+            prop_assert!(nl.reach() == 0 || reached);
         }
     }
 

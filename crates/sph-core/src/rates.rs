@@ -3,6 +3,18 @@
 //! (where a scene uses them) the moment matrix of the gradient
 //! renormalisation and the velocity gradient of the turbulence models.
 //!
+//! **Each pair once.** Every term of a pair of real particles is symmetric
+//! or antisymmetric in the pair, so the pass evaluates a pair once, from the
+//! half list of its lower index (`NeighbourList::upper`), and adds its terms
+//! to both particles; a pair with a wall or periodic image adds to the real
+//! particle only. To keep the sums independent of the thread count, the
+//! particles are cut into blocks of B consecutive indices, B at least the
+//! lists' reach (how far ahead in index a half list goes), so that a
+//! block's pairs touch only itself and the next block: the even blocks run
+//! in parallel, then the odd ones, and every sum receives its terms in an
+//! order fixed by the particle order alone. (The cells are numbered along
+//! the grid's short side, so the reach is about two columns of a channel.)
+//!
 //! The pair loop reads one packed record per neighbour ([`PairData`]: the
 //! divisions p/rho^2, m/rho and rho nu done once per particle, not once per
 //! pair) and is monomorphised over the terms a scene uses (bits of `TERMS`),
@@ -17,10 +29,10 @@
 
 use rayon::prelude::*;
 
-use crate::continuity::density_rate;
+use crate::continuity::divergence_term;
 use crate::kernel::WendlandC2;
 use crate::math::{Mat2, Real, Vec2};
-use crate::momentum::{artificial_viscous_acceleration, pressure_acceleration, viscous_acceleration};
+use crate::momentum::{artificial_viscosity, pressure_coefficient, viscous_coefficient, VISCOUS_ETA_SQ};
 use crate::neighbours::NeighbourList;
 use crate::particles::Particles;
 use crate::renormalise::correction_from_moment;
@@ -170,6 +182,8 @@ pub struct PassOutput<'a> {
     /// k-epsilon sums (written only with `RateTerms::k_epsilon`, but always
     /// one entry per real particle).
     pub k_eps: &'a mut [KEpsSums],
+    /// Scratch of the pair sums (resized to the real particles).
+    pub sums: &'a mut Vec<PairSums>,
 }
 
 /// Maxima over the real particles, for the time step and blow-up checks.
@@ -229,7 +243,44 @@ pub fn compute_rates(input: &PassInput, terms: &RateTerms, out: PassOutput) -> R
                 49 51 53 55 57 59 61 63)
 }
 
-fn run<const TERMS: u8>(input: &PassInput, terms: &RateTerms, out: PassOutput) -> RateMaxima {
+/// The sums of one particle, accumulated from both sides of its pairs.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct PairSums {
+    acc: Vec2,
+    drho: Real,
+    /// sum_j m_j v_ij gradW_ij^T (renormalised continuity).
+    b: Mat2,
+    /// Moment matrix M_i.
+    m: Mat2,
+    /// sum_j V_j (v_j - v_i) gradW_ij^T (velocity gradient).
+    a: Mat2,
+    shepard: ShepardSum,
+    support: Real,
+    grad_c: Vec2,
+    dk: Real,
+    de: Real,
+    eps_sum: Real,
+}
+
+/// Smallest block of the pass (particles). A block must also be at least
+/// the neighbour lists' reach, so that its pairs touch only itself and the
+/// next block.
+const MIN_BLOCK: usize = 64;
+
+/// What one pair adds to the sums of i and, with `BOTH` (a real
+/// neighbour; an image is not integrated), of j.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn pair<const TERMS: u8, const BOTH: bool>(
+    di: &PairData,
+    dj: &PairData,
+    kei: &KEpsData,
+    kej: &KEpsData,
+    terms: &RateTerms,
+    k: &WendlandC2,
+    si: &mut PairSums,
+    sj: &mut PairSums,
+) {
     let viscous = TERMS & VISCOUS != 0;
     let av = TERMS & ARTIFICIAL_VISCOSITY != 0;
     let renorm = TERMS & RENORMALISE != 0;
@@ -237,12 +288,175 @@ fn run<const TERMS: u8>(input: &PassInput, terms: &RateTerms, out: PassOutput) -
     let gradient = TERMS & VELOCITY_GRADIENT != 0;
     let keps = TERMS & K_EPSILON != 0;
     let moments = renorm || gradient;
+    let h_sq = k.h() * k.h();
+    let rij = di.pos - dj.pos;
+    let r_sq = rij.norm_squared();
+    // (Skipping the skin's pairs beyond the support costs a mispredicted
+    // branch one time in six, but measured cheaper than running every term
+    // on them with W = F = 0.)
+    if r_sq >= k.support_sq() {
+        return;
+    }
+    let (w, f) = k.value_and_gradient_factor(r_sq);
+    let grad = rij * f;
+    let vij = di.vel - dj.vel;
+    let mut c = pressure_coefficient(di.p_over_rho2, dj.p_over_rho2);
+    if av {
+        c += artificial_viscosity(terms.alpha_c0_h, di.rho + dj.rho, vij, rij, r_sq, 0.01 * h_sq);
+    }
+    let mut acc_i = -dj.mass * c * grad;
+    let mut acc_j = di.mass * c * grad;
+    let (mut dk, mut de) = (0.0, 0.0);
+    if viscous {
+        let vij_visc = di.vel_visc - dj.vel_visc;
+        let mu = viscous_coefficient(di.mu + dj.mu, r_sq, f, VISCOUS_ETA_SQ * h_sq);
+        acc_i += (dj.vol * mu / di.rho) * vij_visc;
+        acc_j -= (di.vol * mu / dj.rho) * vij_visc;
+        if keps {
+            // The k and eps diffusion with the eddy viscosity (sigma applied
+            // by the model), in the viscous form.
+            let cke = 2.0 * (kei.nu_t + kej.nu_t) / (di.rho + dj.rho) * f * r_sq / (r_sq + VISCOUS_ETA_SQ * h_sq);
+            dk = cke * (kei.k - kej.k);
+            de = cke * (kei.eps - kej.eps);
+        }
+    }
+    let div = divergence_term(vij, grad);
+    let outer = if renorm { vij * grad.transpose() } else { Mat2::zeros() };
+    // M_i = sum_j V_j gradW_ij (x_j - x_i)^T = -sum_j V_j F r r^T.
+    let rr = if moments {
+        f * (rij * rij.transpose())
+    } else {
+        Mat2::zeros()
+    };
+    let dvv = if gradient {
+        (dj.vel_visc - di.vel_visc) * grad.transpose()
+    } else {
+        Mat2::zeros()
+    };
+    // Density diffusion of the departure from hydrostatic density (delta-SPH
+    // with the hydrostatic part taken out, so still water and a free surface
+    // are left alone); antisymmetric in the pair.
+    let dd = if diffusion {
+        let psi = (di.rho - dj.rho) - terms.hydrostatic_density_gradient.dot(&rij);
+        2.0 * terms.delta_c0_h * psi * f * r_sq / (r_sq + 0.01 * h_sq)
+    } else {
+        0.0
+    };
+    let add = |s: &mut PairSums,
+               acc: Vec2,
+               m_other: Real,
+               vol_other: Real,
+               sign: Real,
+               vel_other: Vec2,
+               eps_other: Real,
+               own_image: bool| {
+        s.acc += acc;
+        if renorm {
+            s.b += m_other * outer;
+        } else {
+            s.drho += m_other * div;
+        }
+        if diffusion {
+            s.drho += sign * dd * vol_other;
+        }
+        if moments {
+            s.m -= vol_other * rr;
+        }
+        if gradient {
+            s.a += vol_other * dvv;
+        }
+        if keps {
+            s.dk += sign * m_other * dk;
+            s.de += sign * m_other * de;
+            s.eps_sum += vol_other * w * eps_other;
+        }
+        s.shepard.add(vol_other, w, vel_other);
+        s.grad_c += sign * vol_other * grad;
+        if !own_image {
+            s.support += vol_other * w;
+        }
+    };
+    add(
+        si,
+        acc_i,
+        dj.mass,
+        dj.vol,
+        1.0,
+        dj.vel,
+        kej.eps,
+        !BOTH && dj.id == di.id,
+    );
+    if BOTH {
+        add(sj, acc_j, di.mass, di.vol, -1.0, di.vel, kei.eps, false);
+    }
+}
+
+fn run<const TERMS: u8>(input: &PassInput, terms: &RateTerms, out: PassOutput) -> RateMaxima {
+    let renorm = TERMS & RENORMALISE != 0;
+    let gradient = TERMS & VELOCITY_GRADIENT != 0;
+    let keps = TERMS & K_EPSILON != 0;
+    let moments = renorm || gradient;
     let k = input.kernel;
     let w0 = k.value(0.0);
-    let eta_sq = 0.01 * k.h() * k.h();
-    let visc_eta_sq = crate::momentum::VISCOUS_ETA_SQ * k.h() * k.h();
-    let supp_sq = k.support_sq();
     let data = input.data;
+    let n = out.acc.len();
+    let nl = input.nl;
+    let none = KEpsData::default();
+    let ke = |j: usize| if keps { &input.k_eps[j] } else { &none };
+
+    // Each sum starts with the particle's own terms.
+    let sums = out.sums;
+    sums.clear();
+    sums.resize(n, PairSums::default());
+    sums.par_iter_mut().enumerate().for_each(|(i, s)| {
+        let di = &data[i];
+        *s = PairSums {
+            acc: terms.gravity,
+            shepard: ShepardSum::with_self(di.vol, w0, di.vel),
+            eps_sum: if keps { di.vol * w0 * ke(i).eps } else { 0.0 },
+            ..PairSums::default()
+        };
+    });
+
+    // Every pair once, from the half list of its lower index. Blocks of B
+    // consecutive particles, B at least the lists' reach, so that a block's
+    // pairs touch only itself and the next block: the even blocks run in
+    // parallel (block 2c owns chunk [2cB, 2cB + 2B) of the sums), then the
+    // odd ones. Each sum therefore gets its terms in an order fixed by the
+    // particle order alone, whatever the number of threads.
+    let block = nl.reach().max(MIN_BLOCK);
+    let run_block = |first: usize, chunk: &mut [PairSums]| {
+        let last = (first + block).min(n);
+        for i in first..last {
+            let di = &data[i];
+            let kei = ke(i);
+            let mut si = chunk[i - first];
+            let upper = nl.upper(i);
+            let reals = upper.partition_point(|&j| (j as usize) < n);
+            for &j in &upper[..reals] {
+                let j = j as usize;
+                pair::<TERMS, true>(di, &data[j], kei, ke(j), terms, k, &mut si, &mut chunk[j - first]);
+            }
+            let mut unused = PairSums::default();
+            for &j in &upper[reals..] {
+                let j = j as usize;
+                pair::<TERMS, false>(di, &data[j], kei, ke(j), terms, k, &mut si, &mut unused);
+            }
+            chunk[i - first] = si;
+        }
+    };
+    sums.par_chunks_mut(2 * block)
+        .enumerate()
+        .for_each(|(c, chunk)| run_block(2 * c * block, chunk));
+    if n > block {
+        sums[block..]
+            .par_chunks_mut(2 * block)
+            .enumerate()
+            .for_each(|(c, chunk)| run_block((2 * c + 1) * block, chunk));
+    }
+
+    // Per particle: apply the renormalisation and write the outputs.
+    let sums = &*sums;
     out.acc
         .par_iter_mut()
         .zip(out.drho.par_iter_mut())
@@ -257,114 +471,36 @@ fn run<const TERMS: u8>(input: &PassInput, terms: &RateTerms, out: PassOutput) -
         .enumerate()
         .map(
             |(i, ((((acc_out, drho_out), (sm_out, support_out)), grad_c_out), ((l_out, g_out), ke_out)))| {
-                let di = &data[i];
-                let (xi, vi, rho_i) = (di.pos, di.vel, di.rho);
-                let inv_rho_i = 1.0 / rho_i;
-                let mut acc = terms.gravity;
-                let mut drho = 0.0;
-                let mut b = Mat2::zeros();
-                let mut m = Mat2::zeros();
-                let mut a = Mat2::zeros();
-                let mut shepard = ShepardSum::with_self(di.vol, w0, vi);
-                let mut support = 0.0;
-                let mut grad_c = Vec2::zeros();
-                let ke_i = if keps { input.k_eps[i] } else { KEpsData::default() };
-                let (mut dk, mut de) = (0.0, 0.0);
-                let mut eps_sum = if keps { di.vol * w0 * ke_i.eps } else { 0.0 };
-                for &j in input.nl.of(i) {
-                    let dj = &data[j as usize];
-                    let rij = xi - dj.pos;
-                    let r_sq = rij.norm_squared();
-                    // (Skipping the skin's pairs beyond the support costs a
-                    // mispredicted branch one time in six, but measured cheaper
-                    // than running every term on them with W = F = 0.)
-                    if r_sq >= supp_sq {
-                        continue;
-                    }
-                    let (w, f) = k.value_and_gradient_factor(r_sq);
-                    let grad = rij * f;
-                    let vij = vi - dj.vel;
-                    acc += pressure_acceleration(dj.mass, di.p_over_rho2, dj.p_over_rho2, grad);
-                    if viscous {
-                        let vij_visc = vi - dj.vel_visc;
-                        acc += viscous_acceleration(dj.vol, di.mu + dj.mu, inv_rho_i, r_sq, f, visc_eta_sq, vij_visc);
-                        if keps {
-                            // The k and eps diffusion with the eddy viscosity
-                            // (sigma applied by the model), in the viscous form.
-                            let ke_j = &input.k_eps[j as usize];
-                            let c = dj.mass * 2.0 * (ke_i.nu_t + ke_j.nu_t) / (rho_i + dj.rho) * f * r_sq
-                                / (r_sq + visc_eta_sq);
-                            dk += c * (ke_i.k - ke_j.k);
-                            de += c * (ke_i.eps - ke_j.eps);
-                            eps_sum += dj.vol * w * ke_j.eps;
-                        }
-                    }
-                    if av {
-                        acc += artificial_viscous_acceleration(
-                            dj.mass,
-                            terms.alpha_c0_h,
-                            rho_i,
-                            dj.rho,
-                            vij,
-                            rij,
-                            r_sq,
-                            eta_sq,
-                            grad,
-                        );
-                    }
-                    if renorm {
-                        b += (dj.mass * vij) * grad.transpose();
-                    } else {
-                        drho += density_rate(dj.mass, vij, grad);
-                    }
-                    if moments {
-                        // M_i = sum_j V_j gradW_ij (x_j - x_i)^T = -sum_j V_j F r r^T.
-                        m -= (dj.vol * f) * (rij * rij.transpose());
-                    }
-                    if gradient {
-                        a += (dj.vol * (dj.vel_visc - di.vel_visc)) * grad.transpose();
-                    }
-                    if diffusion {
-                        // Density diffusion of the departure from hydrostatic
-                        // density (delta-SPH with the hydrostatic part taken
-                        // out, so still water and a free surface are left alone).
-                        let psi = (rho_i - dj.rho) - terms.hydrostatic_density_gradient.dot(&rij);
-                        drho += 2.0 * terms.delta_c0_h * psi * f * r_sq / (r_sq + eta_sq) * dj.vol;
-                    }
-                    shepard.add(dj.vol, w, dj.vel);
-                    grad_c += grad * dj.vol;
-                    if dj.id != di.id {
-                        support += dj.vol * w;
-                    }
-                }
+                let s = &sums[i];
+                let mut drho = s.drho;
                 if moments {
-                    let l = correction_from_moment(m);
+                    let l = correction_from_moment(s.m);
                     if renorm {
-                        drho += l.component_mul(&b).sum();
+                        drho += l.component_mul(&s.b).sum();
                     }
                     *l_out = l;
                     if gradient {
                         *g_out = VelocityGradient {
-                            gradient: a * l.transpose(),
-                            unity_gradient: grad_c.norm(),
+                            gradient: s.a * l.transpose(),
+                            unity_gradient: s.grad_c.norm(),
                         };
                     }
                 }
-                *acc_out = acc;
+                *acc_out = s.acc;
                 *drho_out = drho;
-                *sm_out = shepard.average();
+                *sm_out = s.shepard.average();
                 if keps {
                     *ke_out = KEpsSums {
-                        diffusion_k: dk,
-                        diffusion_eps: de,
-                        eps_average: eps_sum / shepard.weight,
+                        diffusion_k: s.dk,
+                        diffusion_eps: s.de,
+                        eps_average: s.eps_sum / s.shepard.weight,
                     };
                 }
-                *support_out = support;
-                *grad_c_out = grad_c;
+                *support_out = s.support;
+                *grad_c_out = s.grad_c;
                 RateMaxima {
-                    speed: vi.norm(),
-                    acc: acc.norm(),
+                    speed: data[i].vel.norm(),
+                    acc: s.acc.norm(),
                 }
             },
         )
@@ -467,6 +603,7 @@ mod tests {
                 correction: &mut correction,
                 gradient: &mut gradient,
                 k_eps: &mut k_eps,
+                sums: &mut Vec::new(),
             },
         );
         Outputs {
@@ -474,6 +611,198 @@ mod tests {
             correction,
             gradient,
             k_eps,
+        }
+    }
+
+    /// The symmetric pass (each pair once, applied to both particles, in
+    /// colour blocks) gives every output of the plain gather over the full
+    /// lists, written here from the paper's formulas, on a disordered patch
+    /// with wall images below y = 0 (images of i itself among them), with
+    /// every term on; and the same bits on 1 and 2 threads.
+    #[test]
+    fn symmetric_pass_equals_the_gather_over_full_lists() {
+        let dx = 0.01;
+        let kernel = WendlandC2::new(1.5 * dx);
+        let mut seed = 4242u64;
+        let mut rnd = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+        };
+        let mut p = Particles::default();
+        // A long strip, so that the blocks are many and the reach matters.
+        let (nx, ny) = (40, 16);
+        for i in 0..nx {
+            for j in 0..ny {
+                let pos = Vec2::new((i as f64 + 0.5 + 0.3 * rnd()) * dx, (j as f64 + 0.5 + 0.3 * rnd()) * dx);
+                let init = ParticleInit {
+                    pos,
+                    vel: Vec2::new(rnd(), rnd()),
+                    rho: 1000.0 * (1.0 + 0.02 * rnd()),
+                    mass: 1000.0 * dx * dx * (1.0 + 0.1 * rnd()),
+                };
+                p.push_real(init, (i * ny + j) as u32, 500.0 * rnd());
+                let k = p.len() - 1;
+                p.nu_t[k] = 1e-4 * (1.0 + rnd());
+                p.k[k] = 1e-3 * (1.0 + rnd());
+                p.eps[k] = 1e-3 * (1.0 + rnd());
+            }
+        }
+        // Reals sorted by cell, as the solver keeps them.
+        let mut grid = CellGrid::default();
+        grid.build(&p.pos, 2.2 * kernel.h()).unwrap();
+        let order = grid.entries().to_vec();
+        let mut scratch = crate::particles::PermuteScratch::default();
+        p.permute_real(&order, &mut scratch);
+        let n = p.len();
+        p.vel_visc = p.vel.clone();
+        // Mirror images of the first rows below the bed.
+        let sources: Vec<usize> = (0..n).filter(|&i| p.pos[i].y < 2.2 * kernel.h()).collect();
+        p.push_image_slots(sources.len());
+        for (k, &s) in sources.iter().enumerate() {
+            let m = n + k;
+            p.pos[m] = Vec2::new(p.pos[s].x, -p.pos[s].y);
+            p.vel[m] = Vec2::new(p.vel[s].x, -p.vel[s].y);
+            p.vel_visc[m] = -p.vel[s];
+            p.rho[m] = p.rho[s];
+            p.p[m] = p.p[s];
+            p.mass[m] = p.mass[s];
+            p.id[m] = p.id[s];
+            p.nu_t[m] = p.nu_t[s];
+            p.k[m] = p.k[s];
+            p.eps[m] = p.eps[s];
+        }
+        grid.build(&p.pos, 2.2 * kernel.h()).unwrap();
+        let mut nl = NeighbourList::default();
+        nl.build(&grid, &p.pos, n, 2.2 * kernel.h(), 40);
+        assert!(
+            nl.reach() > MIN_BLOCK && 4 * nl.reach() < n,
+            "reach {} of {n}",
+            nl.reach()
+        );
+
+        let nu = 1e-3;
+        let mut data = Vec::new();
+        pack(&p, nu, &mut data);
+        let mut ke_data = Vec::new();
+        pack_k_epsilon(&p, &mut ke_data);
+        let gravity = Vec2::new(0.3, -9.81);
+        let g_rho = Vec2::new(0.0, -1000.0 * 9.81 / 400.0);
+        for renormalise in [false, true] {
+            let terms = RateTerms {
+                gravity,
+                viscosity: nu,
+                eddy_viscosity: true,
+                k_epsilon: true,
+                alpha_c0_h: 0.1 * 20.0 * kernel.h(),
+                renormalise,
+                delta_c0_h: 0.1 * 20.0 * kernel.h(),
+                hydrostatic_density_gradient: g_rho,
+            };
+            let run_pass = |threads: usize| {
+                let mut o = (
+                    vec![Vec2::zeros(); n],
+                    vec![0.0; n],
+                    vec![Vec2::zeros(); n],
+                    vec![0.0; n],
+                    vec![Vec2::zeros(); n],
+                    vec![Mat2::zeros(); n],
+                    vec![VelocityGradient::default(); n],
+                    vec![KEpsSums::default(); n],
+                );
+                let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+                pool.install(|| {
+                    compute_rates(
+                        &PassInput {
+                            data: &data,
+                            k_eps: &ke_data,
+                            nl: &nl,
+                            kernel: &kernel,
+                        },
+                        &terms,
+                        PassOutput {
+                            acc: &mut o.0,
+                            drho: &mut o.1,
+                            smoothed_vel: &mut o.2,
+                            fluid_support: &mut o.3,
+                            concentration_gradient: &mut o.4,
+                            correction: &mut o.5,
+                            gradient: &mut o.6,
+                            k_eps: &mut o.7,
+                            sums: &mut Vec::new(),
+                        },
+                    )
+                });
+                o
+            };
+            let one = run_pass(1);
+            let two = run_pass(2);
+            assert!(one.0 == two.0 && one.1 == two.1 && one.2 == two.2 && one.7 == two.7);
+
+            let h_sq = kernel.h() * kernel.h();
+            let close_v = |a: Vec2, b: Vec2, scale: Real| (a - b).norm() <= 1e-10 * scale;
+            for i in 0..n {
+                let (xi, vi, ri) = (p.pos[i], p.vel[i], p.rho[i]);
+                let (mut acc, mut drho, mut b, mut m) = (gravity, 0.0, Mat2::zeros(), Mat2::zeros());
+                let (mut wv, mut ws) = (
+                    p.mass[i] / ri * kernel.value(0.0) * vi,
+                    p.mass[i] / ri * kernel.value(0.0),
+                );
+                let (mut support, mut grad_c, mut dk) = (0.0, Vec2::zeros(), 0.0);
+                let (mut acc_scale, mut drho_scale) = (gravity.norm(), 0.0);
+                for &j in nl.of(i) {
+                    let j = j as usize;
+                    let rij = xi - p.pos[j];
+                    let r = rij.norm();
+                    if r >= kernel.support() {
+                        continue;
+                    }
+                    let (w, f) = kernel.value_and_gradient_factor(r * r);
+                    let grad = rij * f;
+                    let (vj, rj, mj) = (p.vel[j], p.rho[j], p.mass[j]);
+                    let vij = vi - vj;
+                    let pi_ij =
+                        -20.0 * 0.1 * kernel.h() * vij.dot(&rij).min(0.0) / (r * r + 0.01 * h_sq) / (0.5 * (ri + rj));
+                    let pressure = -mj * (p.p[i] / (ri * ri) + p.p[j] / (rj * rj) + pi_ij) * grad;
+                    let mu_sum = ri * (nu + p.nu_t[i]) + rj * (nu + p.nu_t[j]);
+                    let visc =
+                        mj / rj * mu_sum / ri * f * r * r / (r * r + VISCOUS_ETA_SQ * h_sq) * (vi - p.vel_visc[j]);
+                    acc += pressure + visc;
+                    acc_scale += pressure.norm() + visc.norm();
+                    if renormalise {
+                        b += mj * vij * grad.transpose();
+                    } else {
+                        drho += mj * vij.dot(&grad);
+                    }
+                    let psi = ri - rj - g_rho.dot(&rij);
+                    drho += 2.0 * 0.1 * 20.0 * kernel.h() * psi * f * r * r / (r * r + 0.01 * h_sq) * mj / rj;
+                    drho_scale += (mj * vij.dot(&grad)).abs();
+                    m -= mj / rj * f * rij * rij.transpose();
+                    wv += mj / rj * w * vj;
+                    ws += mj / rj * w;
+                    if p.id[j] != p.id[i] {
+                        support += mj / rj * w;
+                    }
+                    grad_c += mj / rj * grad;
+                    dk += mj * 2.0 * (p.nu_t[i] + p.nu_t[j]) / (ri + rj) * f * r * r / (r * r + VISCOUS_ETA_SQ * h_sq)
+                        * (p.k[i] - p.k[j]);
+                }
+                if renormalise {
+                    drho += correction_from_moment(m).component_mul(&b).sum();
+                }
+                assert!(close_v(one.0[i], acc, acc_scale), "acc {i}: {} vs {acc}", one.0[i]);
+                assert!(
+                    (one.1[i] - drho).abs() <= 1e-9 * drho_scale,
+                    "drho {i}: {} vs {drho}",
+                    one.1[i]
+                );
+                assert!(close_v(one.2[i], wv / ws, vi.norm() + 1.0), "XSPH average {i}");
+                assert!((one.3[i] - support).abs() <= 1e-12, "support {i}");
+                assert!(close_v(one.4[i], grad_c, 1.0 / dx), "concentration gradient {i}");
+                assert!(
+                    (one.7[i].diffusion_k - dk).abs() <= 1e-9 * (1.0 + dk.abs()),
+                    "k diffusion {i}"
+                );
+            }
         }
     }
 

@@ -34,7 +34,8 @@ use crate::particles::{Kind, Particles, PermuteScratch};
 use crate::point_probes::{PointProbes, ProbeField, ProbeRows};
 use crate::pressure_smoothing::{blend, smoothed_pressure};
 use crate::rates::{
-    compute_rates, pack, pack_k_epsilon, KEpsData, KEpsSums, PairData, PassInput, PassOutput, RateMaxima, RateTerms,
+    compute_rates, pack, pack_k_epsilon, KEpsData, KEpsSums, PairData, PairSums, PassInput, PassOutput, RateMaxima,
+    RateTerms,
 };
 use crate::scene::Scene;
 use crate::state::SolverState;
@@ -129,6 +130,8 @@ pub struct Simulation {
     pair_data: Vec<PairData>,
     k_eps_data: Vec<KEpsData>,
     k_eps_sums: Vec<KEpsSums>,
+    /// Scratch of the symmetric pair pass.
+    pair_sums: Vec<PairSums>,
     scratch: Vec<Real>,
     open: OpenBoundaries,
     gradients: Vec<VelocityGradient>,
@@ -206,6 +209,7 @@ impl Simulation {
             pair_data: Vec::new(),
             k_eps_data: Vec::new(),
             k_eps_sums: Vec::new(),
+            pair_sums: Vec::new(),
             scratch: Vec::new(),
             open,
             gradients: Vec::new(),
@@ -664,6 +668,7 @@ impl Simulation {
                 correction: &mut self.correction,
                 gradient: &mut self.gradients,
                 k_eps: &mut self.k_eps_sums,
+                sums: &mut self.pair_sums,
             },
         );
         self.phases.interactions += started.elapsed().as_secs_f64();
