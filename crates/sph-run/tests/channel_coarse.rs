@@ -58,7 +58,15 @@ fn buffers_hold_a_uniform_supercritical_stream() {
 /// 0.911, 0.923 with the gather pass (6ba66ad) and 0.952, 0.946, 0.946,
 /// 0.950, 0.934, 0.917 with the symmetric pass, whose sums differ only in
 /// round-off (the two trajectories part, the drift does not change); with
-/// XSPH off it is the same (0.914 at 6 s). The bound was 5 % until the
+/// XSPH off it is the same (0.914 at 6 s). Why it drifts (session 7,
+/// following particle ids through the frames): the inflow stream is two or
+/// three particles deep at 0.015 m, so all its particles have the free
+/// surface's kernel deficit, (rho - sum_j m_j W_ij) / rho0 = +0.21, while
+/// they carry about rho0. Continuity keeps that difference along a path
+/// (its rate is the kernel sum's), so the stream's particles keep most of it
+/// when the jump submerges them: +0.19 at 4 s, +0.17 at 5 s, +0.15 at 6 s
+/// for the particles in the window at 6 s. The window fills with them as
+/// the initial water is flushed, hence the drift. The bound was 5 % until the
 /// symmetric pass put this window's mean at 0.949; the test still catches a
 /// drift twice as fast. With the renormalised gradient in continuity the
 /// particles packed without a pressure response (packing +16 % in 5 s on
