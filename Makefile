@@ -46,9 +46,12 @@ test:
 demo: build
 	$(RELEASE)/sph-run cases/validation/dam_break.toml --out runs/demo --vtk
 
+# A rung the solver stops is a row of the summary (error NaN); the figures
+# are drawn all the same, and the exit status is sph-validate's.
 validate: build
-	$(RELEASE)/sph-validate $(VALIDATION_CASES) --runs runs/validation --summary reports/validation/summary.csv
-	$(RELEASE)/jump-chart validation reports/validation/summary.csv -o reports/validation
+	status=0; $(RELEASE)/sph-validate $(VALIDATION_CASES) --runs runs/validation \
+	  --summary reports/validation/summary.csv || status=$$?; \
+	$(RELEASE)/jump-chart validation reports/validation/summary.csv -o reports/validation && exit $$status
 
 stability: build
 	$(RELEASE)/sph-stability cases/stability/matrix.toml --runs runs/stability --report reports/stability.md

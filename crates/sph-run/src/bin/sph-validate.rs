@@ -39,6 +39,7 @@ struct Args {
 fn main() -> Result<()> {
     let args = Args::parse();
     let mut rows = Vec::new();
+    let mut stopped = Vec::new();
     for path in &args.cases {
         let case = load_case(path, &args.set)?;
         let Some(v) = case.validation.clone() else {
@@ -64,7 +65,24 @@ fn main() -> Result<()> {
             };
             let info = match run_case(&case, &opts)? {
                 RunOutcome::Finished(info) => info,
-                RunOutcome::Stopped(_, e) => anyhow::bail!("{}: dx = {dx}: stopped: {e}", case.name),
+                // A rung the solver stopped is a result: it goes into the
+                // summary (error NaN, the stop time in the metric) and the
+                // ladder carries on; the exit status says it happened.
+                RunOutcome::Stopped(info, e) => {
+                    eprintln!("{}: dx = {dx}: stopped: {e}", case.name);
+                    stopped.push(format!("{} dx = {dx}", case.name));
+                    rows.push(SummaryRow {
+                        case: case.name.clone(),
+                        spacing: dx,
+                        particles: info.fluid_particles,
+                        steps: info.steps,
+                        wall_s: info.wall_s,
+                        metric: format!("stopped at t = {:.2} s", info.sim_time),
+                        error: f64::NAN,
+                        order: None,
+                    });
+                    continue;
+                }
                 RunOutcome::Interrupted(_) => anyhow::bail!("{}: dx = {dx}: interrupted", case.name),
             };
             let frames = read_frames(&out.join("frames.parquet"))?;
@@ -93,5 +111,8 @@ fn main() -> Result<()> {
     }
     sph_run::atomic::write(&args.summary, summary_csv(&rows).as_bytes())?;
     print!("{}", summary_csv(&rows));
+    if !stopped.is_empty() {
+        anyhow::bail!("the solver stopped {} rung(s): {}", stopped.len(), stopped.join(", "));
+    }
     Ok(())
 }
