@@ -20,7 +20,7 @@ use plotters::prelude::*;
 use crate::error::Result;
 use crate::frames::{Snapshot, Snapshots};
 use crate::geometry::{parse_geometry, Geometry, GEOMETRY_KEY};
-use crate::svg::{render, short_number, titled, write_svg, Area, DrawResult, CAPTION_FONT};
+use crate::svg::{hex, render, short_number, titled, write_svg, Area, DrawResult, CAPTION_FONT};
 
 /// Default half-range of the colour scale \[1/s\].
 pub const DEFAULT_RANGE: f64 = 30.0;
@@ -207,11 +207,6 @@ fn draw_field(
         );
     }
     Ok(overlay)
-}
-
-/// `#RRGGBB`, as plotters writes colours.
-fn hex(c: RGBColor) -> String {
-    format!("#{:02X}{:02X}{:02X}", c.0, c.1, c.2)
 }
 
 /// A spacing from the particle count when the geometry has none: the side

@@ -185,6 +185,11 @@ pub fn envelope(points: &[(f64, f64)], columns: usize) -> Vec<(f64, f64)> {
     out
 }
 
+/// `#RRGGBB`, as plotters writes colours into SVG.
+pub fn hex(c: RGBColor) -> String {
+    format!("#{:02X}{:02X}{:02X}", c.0, c.1, c.2)
+}
+
 /// A tick label without trailing noise: `0.1`, `2`, `1.5e-4`; rounding
 /// residue below 1e-12 (a tick meant to be 0) reads `0`.
 pub fn short_number(v: f64) -> String {

@@ -152,6 +152,8 @@ pub struct NeighbourList {
     counts: Vec<u32>,
     /// How many of a particle's neighbours come before it in index.
     lower: Vec<u32>,
+    /// How many of them are listed particles (the rest, last, are not).
+    listed: Vec<u32>,
     list: Vec<u32>,
     /// Largest j - i over the listed pairs of two listed particles, j > i.
     reach: usize,
@@ -165,13 +167,18 @@ impl NeighbourList {
         &self.list[a..a + self.counts[i] as usize]
     }
 
-    /// The neighbours of `i` after it in index (the other listed particles
-    /// j > i, then the unlisted ones: images), ascending: every pair of
-    /// listed particles appears in exactly one of these half lists.
+    /// The neighbours of `i` after it in index, ascending, in two parts: the
+    /// other listed particles j > i, and the unlisted ones (images), which
+    /// the list puts last. Every pair of listed particles appears in exactly
+    /// one of these half lists.
     #[inline]
-    pub fn upper(&self, i: usize) -> &[u32] {
+    pub fn upper_split(&self, i: usize) -> (&[u32], &[u32]) {
         let a = i * self.stride;
-        &self.list[a + self.lower[i] as usize..a + self.counts[i] as usize]
+        let (lower, listed) = (self.lower[i] as usize, self.listed[i] as usize);
+        (
+            &self.list[a + lower..a + listed],
+            &self.list[a + listed..a + self.counts[i] as usize],
+        )
     }
 
     /// Largest j - i of a pair of listed particles j > i (0 with none): the
@@ -197,7 +204,7 @@ impl NeighbourList {
 
     /// Bytes held by the lists.
     pub fn bytes(&self) -> usize {
-        (self.list.capacity() + self.counts.capacity() + self.lower.capacity()) * 4
+        (self.list.capacity() + self.counts.capacity() + self.lower.capacity() + self.listed.capacity()) * 4
     }
 
     /// Rebuild the lists of particles `0..n` against all of `pos`, radius
@@ -214,14 +221,17 @@ impl NeighbourList {
             self.counts.resize(n, 0);
             self.lower.clear();
             self.lower.resize(n, 0);
+            self.listed.clear();
+            self.listed.resize(n, 0);
             self.list.clear();
             self.list.resize(n * stride, 0);
             let (overflow, reach) = self
                 .list
                 .par_chunks_mut(stride)
-                .zip(self.counts.par_iter_mut().zip(self.lower.par_iter_mut()))
+                .zip(self.counts.par_iter_mut())
+                .zip(self.lower.par_iter_mut().zip(self.listed.par_iter_mut()))
                 .enumerate()
-                .map(|(i, (slots, (count, lower)))| {
+                .map(|(i, ((slots, count), (lower, listed_end)))| {
                     let xi = pos[i];
                     let mut c = 0usize;
                     let mut over = 0usize;
@@ -242,6 +252,7 @@ impl NeighbourList {
                     let below = listed.partition_point(|&j| (j as usize) < i);
                     *lower = below as u32;
                     let ahead = listed.partition_point(|&j| (j as usize) < n);
+                    *listed_end = ahead as u32;
                     let reach = if ahead > below {
                         listed[ahead - 1] as usize - i
                     } else {
@@ -282,12 +293,14 @@ mod tests {
                     .collect();
                 prop_assert_eq!(&got, &want);
                 let upper: Vec<u32> = want.iter().copied().filter(|&j| j as usize > i).collect();
-                prop_assert_eq!(nl.upper(i).to_vec(), upper);
-                for &j in nl.upper(i).iter().filter(|&&j| (j as usize) < n) {
+                let (reals, images) = nl.upper_split(i);
+                prop_assert_eq!([reals, images].concat(), upper);
+                prop_assert!(reals.iter().all(|&j| (j as usize) < n) && images.iter().all(|&j| j as usize >= n));
+                for &j in reals {
                     prop_assert!(j as usize - i <= nl.reach());
                 }
             }
-            let reached = (0..n).any(|i| nl.upper(i).iter().any(|&j| j as usize == i + nl.reach()));
+            let reached = (0..n).any(|i| nl.upper_split(i).0.iter().any(|&j| j as usize == i + nl.reach()));
             prop_assert!(nl.reach() == 0 || reached);
         }
     }

@@ -5,7 +5,7 @@
 //!
 //! **Each pair once.** Every term of a pair of real particles is symmetric
 //! or antisymmetric in the pair, so the pass evaluates a pair once, from the
-//! half list of its lower index (`NeighbourList::upper`), and adds its terms
+//! half list of its lower index (`NeighbourList::upper_split`), and adds its terms
 //! to both particles; a pair with a wall or periodic image adds to the real
 //! particle only. To keep the sums independent of the thread count, the
 //! particles are cut into blocks of B consecutive indices, B at least the
@@ -406,7 +406,6 @@ fn run<const TERMS: u8>(input: &PassInput, terms: &RateTerms, out: PassOutput) -
 
     // Each sum starts with the particle's own terms.
     let sums = out.sums;
-    sums.clear();
     sums.resize(n, PairSums::default());
     sums.par_iter_mut().enumerate().for_each(|(i, s)| {
         let di = &data[i];
@@ -431,14 +430,13 @@ fn run<const TERMS: u8>(input: &PassInput, terms: &RateTerms, out: PassOutput) -
             let di = &data[i];
             let kei = ke(i);
             let mut si = chunk[i - first];
-            let upper = nl.upper(i);
-            let reals = upper.partition_point(|&j| (j as usize) < n);
-            for &j in &upper[..reals] {
+            let (reals, images) = nl.upper_split(i);
+            for &j in reals {
                 let j = j as usize;
                 pair::<TERMS, true>(di, &data[j], kei, ke(j), terms, k, &mut si, &mut chunk[j - first]);
             }
             let mut unused = PairSums::default();
-            for &j in &upper[reals..] {
+            for &j in images {
                 let j = j as usize;
                 pair::<TERMS, false>(di, &data[j], kei, ke(j), terms, k, &mut si, &mut unused);
             }

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use anyhow::{Context, Result};
 use clap::Parser;
 use sph_run::frames_reader::read_frames;
-use sph_run::validation::{observed_orders, score_run, summary_csv, SummaryRow};
+use sph_run::validation::{observed_orders, score_run, summary_csv, Score, SummaryRow};
 use sph_run::{load_case, run_case, RunOptions, RunOutcome};
 
 /// Run the validation ladder and write the error-against-run-time summary.
@@ -63,30 +63,30 @@ fn main() -> Result<()> {
                 case_text: toml::to_string(&case)?,
                 ..RunOptions::new(out.clone())
             };
-            let info = match run_case(&case, &opts)? {
-                RunOutcome::Finished(info) => info,
-                // A rung the solver stopped is a result: it goes into the
-                // summary (error NaN, the stop time in the metric) and the
-                // ladder carries on; the exit status says it happened.
+            // A rung the solver stopped is a result: it goes into the summary
+            // as one score (error NaN, the stop time in the metric) and the
+            // ladder carries on; the exit status says it happened.
+            let (info, scores) = match run_case(&case, &opts)? {
+                RunOutcome::Finished(info) => {
+                    let frames = read_frames(&out.join("frames.parquet"))?;
+                    let scores =
+                        score_run(&case, &frames, &args.data).with_context(|| format!("{}: scoring", case.name))?;
+                    (info, scores)
+                }
                 RunOutcome::Stopped(info, e) => {
                     eprintln!("{}: dx = {dx}: stopped: {e}", case.name);
                     stopped.push(format!("{} dx = {dx}", case.name));
-                    rows.push(SummaryRow {
-                        case: case.name.clone(),
-                        spacing: dx,
-                        particles: info.fluid_particles,
-                        steps: info.steps,
-                        wall_s: info.wall_s,
-                        metric: format!("stopped at t = {:.2} s", info.sim_time),
-                        error: f64::NAN,
-                        order: None,
-                    });
-                    continue;
+                    let metric = format!("stopped at t = {:.2} s", info.sim_time);
+                    (
+                        info,
+                        vec![Score {
+                            metric,
+                            error: f64::NAN,
+                        }],
+                    )
                 }
                 RunOutcome::Interrupted(_) => anyhow::bail!("{}: dx = {dx}: interrupted", case.name),
             };
-            let frames = read_frames(&out.join("frames.parquet"))?;
-            let scores = score_run(&case, &frames, &args.data).with_context(|| format!("{}: scoring", case.name))?;
             for s in scores {
                 eprintln!(
                     "{:>14} dx={dx:<7} {:>7.0} particles {:>8.1} s  {:<22} {:.4e}",
