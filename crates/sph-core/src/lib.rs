@@ -5,7 +5,9 @@
 //! per term: Wendland C2 kernel, linear equation of state, continuity with
 //! renormalised kernel gradients, symmetric pressure gradient, laminar (and
 //! turbulent) stresses, the two-stage XSPH predictor-corrector, pressure
-//! smoothing of the non-hydrostatic pressure, ghost-particle walls and
+//! smoothing of the non-hydrostatic pressure (and, not in the paper, the
+//! relaxation of the carried density towards the kernel sum inside the
+//! fluid), ghost-particle walls and
 //! periodic boundaries, the inflow layer and outflow buffer of an open
 //! channel, and the mixing-length and k-epsilon eddy viscosities. The crate
 //! does no I/O: a [`Scene`] goes in, a [`Simulation`] advances it, and the
@@ -13,7 +15,8 @@
 //!
 //! Modules, by the paper's method: `kernel`, `eos`, `continuity`,
 //! `momentum` (pressure, laminar and eddy viscous, artificial viscosity),
-//! `renormalise`, `xsph`, `pressure_smoothing`, `velocity_gradient`,
+//! `renormalise`, `xsph`, `pressure_smoothing`, `density_relaxation`,
+//! `velocity_gradient`,
 //! `mixing_length`, `k_epsilon`, `turbulence`; boundaries: `images`,
 //! `ghost_walls`, `wall_function` (log-law shear of a smooth wall behind
 //! free-slip ghosts), `periodic`, `inflow`, `outflow`, `buffers`; the step
@@ -45,6 +48,7 @@
 
 mod buffers;
 mod continuity;
+mod density_relaxation;
 mod eos;
 mod error;
 mod ghost_walls;
@@ -73,6 +77,7 @@ mod vorticity;
 mod wall_function;
 mod xsph;
 
+pub use density_relaxation::DensityRelaxation;
 pub use eos::LinearEos;
 pub use error::SphError;
 pub use ghost_walls::{GhostWalls, Slip, Wall};

@@ -2,6 +2,7 @@
 //! for consistency. Building the scene decides which terms and boundaries
 //! exist; what a scene leaves out costs nothing in the step loop.
 
+use crate::density_relaxation::DensityRelaxation;
 use crate::eos::LinearEos;
 use crate::error::SphError;
 use crate::ghost_walls::Wall;
@@ -45,6 +46,9 @@ pub struct Scene {
     pub density_diffusion: Real,
     /// Pressure smoothing (None: off).
     pub pressure_smoothing: Option<PressureSmoothing>,
+    /// Relaxation of the carried density towards the kernel sum where the
+    /// support is full (None: off, as in the paper).
+    pub density_relaxation: Option<DensityRelaxation>,
     /// Time-step limits.
     pub time_step: TimeStepControl,
     /// Walls (ghost particles); empty: none.
@@ -95,6 +99,7 @@ impl Scene {
             shifting: 0.0,
             density_diffusion: 0.0,
             pressure_smoothing: Some(PressureSmoothing::default()),
+            density_relaxation: None,
             time_step: TimeStepControl::default(),
             walls: Vec::new(),
             periodic: Periodic::default(),

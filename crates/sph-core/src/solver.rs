@@ -22,6 +22,7 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use crate::buffers::OpenBoundaries;
+use crate::density_relaxation::{kernel_density_and_surface, lattice_sum, relax};
 use crate::error::SphError;
 use crate::ghost_walls::{identity_map, GhostWalls};
 use crate::images::ImageSet;
@@ -94,7 +95,7 @@ pub struct PhaseTimes {
     /// The fused pair pass (packing its inputs; pressure, viscous, density
     /// rate, XSPH sums, renormalisation and velocity gradient).
     pub interactions: f64,
-    /// Pressure smoothing.
+    /// Pressure smoothing and density relaxation.
     pub smoothing: f64,
     /// Predictor and corrector updates, image updates, buffers, wall push-back.
     pub integration: f64,
@@ -133,6 +134,10 @@ pub struct Simulation {
     /// Scratch of the symmetric pair pass.
     pair_sums: Vec<PairSums>,
     scratch: Vec<Real>,
+    /// Density relaxation: kernel-sum density of the real particles and
+    /// surface flags of all (images take their source's).
+    kernel_density: Vec<Real>,
+    surface: Vec<bool>,
     open: OpenBoundaries,
     gradients: Vec<VelocityGradient>,
     keps_rates: Vec<KEpsRates>,
@@ -211,6 +216,8 @@ impl Simulation {
             k_eps_sums: Vec::new(),
             pair_sums: Vec::new(),
             scratch: Vec::new(),
+            kernel_density: Vec::new(),
+            surface: Vec::new(),
             open,
             gradients: Vec::new(),
             keps_rates: Vec::new(),
@@ -485,6 +492,13 @@ impl Simulation {
                 self.phases.smoothing += started.elapsed().as_secs_f64();
             }
         }
+        if let Some(dr) = self.scene.density_relaxation {
+            if self.stats.steps % dr.interval as u64 == 0 {
+                let started = Instant::now();
+                self.relax_density(dr.blend(dt));
+                self.phases.smoothing += started.elapsed().as_secs_f64();
+            }
+        }
         // A new neighbour epoch once some particle may have used half the skin.
         if self.moved_since_rebuild > 0.5 * (self.list_radius - self.kernel.support())
             || self.open.column_due(self.scene.spacing, self.scene.h)
@@ -579,6 +593,47 @@ impl Simulation {
                 }
             }
         }
+    }
+
+    /// Move the carried density of the fluid particles with full support a
+    /// fraction `alpha` towards their kernel sum (see `density_relaxation`).
+    fn relax_density(&mut self, alpha: Real) {
+        let n = self.particles.n_real;
+        let total = self.particles.len();
+        self.kernel_density.resize(n, 0.0);
+        self.surface.resize(total, false);
+        let p = &self.particles;
+        kernel_density_and_surface(
+            &p.pos,
+            &p.mass,
+            &p.rho,
+            &self.nl,
+            &self.kernel,
+            &mut self.kernel_density,
+            &mut self.surface[..n],
+        );
+        for (k, &src) in self.images.sources.iter().enumerate() {
+            self.surface[n + k] = self.surface[src as usize];
+        }
+        let lattice = lattice_sum(&self.kernel, self.scene.spacing);
+        let p = &mut self.particles;
+        let kind = &p.kind;
+        relax(
+            &p.pos,
+            &self.nl,
+            &self.kernel,
+            &self.kernel_density,
+            &self.surface,
+            lattice,
+            alpha,
+            |i| kind[i] == Kind::Fluid,
+            &mut p.rho[..n],
+        );
+        let eos = self.scene.eos;
+        for (pp, &r) in p.p[..n].iter_mut().zip(&p.rho[..n]) {
+            *pp = eos.pressure(r);
+        }
+        self.images.update(&mut self.particles, &eos, self.scene.gravity);
     }
 
     fn smooth_pressure(&mut self, alpha: Real) {

@@ -176,6 +176,8 @@ pub struct NumericsSection {
     pub skin: f64,
     /// Pressure smoothing.
     pub pressure_smoothing: SmoothingSection,
+    /// Relaxation of the carried density towards the kernel sum inside the fluid.
+    pub density_relaxation: RelaxationSection,
     /// Fluid support below which a particle is spray and gets the density
     /// of p0 (0: off).
     pub spray_threshold: f64,
@@ -194,6 +196,7 @@ impl Default for NumericsSection {
             cfl: 0.25,
             skin: 0.1,
             pressure_smoothing: SmoothingSection::default(),
+            density_relaxation: RelaxationSection::default(),
             spray_threshold: 0.0,
             shifting: 0.0,
             density_diffusion: 0.0,
@@ -219,6 +222,28 @@ impl Default for SmoothingSection {
             enabled: true,
             strength: 1.0,
             interval: 1,
+        }
+    }
+}
+
+/// `[numerics.density_relaxation]`.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct RelaxationSection {
+    /// On or off.
+    pub enabled: bool,
+    /// Time constant tau [s].
+    pub time: f64,
+    /// Steps between applications.
+    pub interval: u32,
+}
+
+impl Default for RelaxationSection {
+    fn default() -> Self {
+        Self {
+            enabled: false,
+            time: 0.1,
+            interval: 10,
         }
     }
 }
@@ -503,6 +528,10 @@ fn check_case(case: &Case, file: &str) -> Result<(), CaseError> {
         ("fluid.rho0", case.fluid.rho0),
         ("fluid.c0", case.fluid.c0),
         ("numerics.cfl", case.numerics.cfl),
+        (
+            "numerics.density_relaxation.time",
+            case.numerics.density_relaxation.time,
+        ),
     ];
     for (key, v) in positive {
         if !(v > 0.0 && v.is_finite()) {

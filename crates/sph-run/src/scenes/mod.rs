@@ -11,7 +11,8 @@ mod taylor_green;
 
 use serde::Serialize;
 use sph_core::{
-    KEpsilon, LinearEos, MixingLength, PressureSmoothing, Scene, Slip, TimeStepControl, Turbulence, Vec2, Wall,
+    DensityRelaxation, KEpsilon, LinearEos, MixingLength, PressureSmoothing, Scene, Slip, TimeStepControl, Turbulence,
+    Vec2, Wall,
 };
 
 use crate::case::{BedCondition, Case, SceneSection, TurbulenceModel};
@@ -85,6 +86,10 @@ pub fn build_scene(case: &Case) -> BuiltScene {
     scene.pressure_smoothing = n.pressure_smoothing.enabled.then_some(PressureSmoothing {
         strength: n.pressure_smoothing.strength,
         interval: n.pressure_smoothing.interval.max(1),
+    });
+    scene.density_relaxation = n.density_relaxation.enabled.then_some(DensityRelaxation {
+        time: n.density_relaxation.time,
+        interval: n.density_relaxation.interval.max(1),
     });
     let mut channel_geometry = None;
     let mut bed_stations = Vec::new();

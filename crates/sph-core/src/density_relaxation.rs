@@ -1,0 +1,253 @@
+//! Relaxation of the carried density towards the kernel-sum density inside
+//! the fluid (not in the paper; see `cases/README.md`, "Density
+//! relaxation").
+//!
+//! With the plain kernel gradient, the continuity equation is the time
+//! derivative of the kernel sum: Drho_i/Dt = sum_j m_j v_ij . gradW_ij =
+//! d/dt sum_j m_j W_ij. The offset D_i = rho_i - sum_j m_j W_ij is therefore
+//! a constant of each particle's motion, fixed where the particle was
+//! created. A particle created at a free surface (every particle of a thin
+//! supercritical stream) has a truncated kernel sum and the right density,
+//! so D_i is about 0.2 rho0; when the jump submerges it, it keeps that
+//! offset, and the submerged fluid settles with its kernel sum 15-20 %
+//! below its carried density: it fills 15-20 % more volume than its mass,
+//! the tailwater is that much too sparse, the outflow buffer removes less
+//! mass than the inflow brings in and the jump is pushed upstream.
+//!
+//! Inside the fluid, where the kernel support is full, the kernel sum is the
+//! density the particle arrangement has. Every `interval` steps this module
+//! moves the carried density of such particles a fraction
+//! alpha = interval dt / tau of the way to it:
+//!   rho_i <- rho_i + alpha (sum_j m_j W_ij / S - rho_i),
+//! so D_i decays with time constant tau, slowly against the acoustic time
+//! h / c0 (no pressure shock) and fast against the time a submerged particle
+//! spends in the tailwater. S = Sigma^2 sum W over the square lattice of the
+//! initial spacing Sigma (1.005 for h = 1.5 Sigma) makes the initial lattice
+//! an exact fixed point, so still water is left alone.
+//!
+//! "Where the support is full": a particle is at a surface where the
+//! normalised concentration gradient h |sum_j V_j gradW_ij| / sum_j V_j W_ij
+//! exceeds [`SURFACE_GRADIENT`] (0.84 on the top row of a flat surface,
+//! 0.12 one row below it, 0.1-0.2 inside a lattice jittered by 0.1 Sigma);
+//! a fluid particle relaxes only if neither it nor any particle within its
+//! support (wall images take their source's flag) is at a surface. That
+//! excludes the two rows the kernel truncates and the third (the top row
+//! lies inside its support; the fourth's support ends on it), and everything
+//! around a splash, a cavity or the air pocket under a plunging jet.
+
+use rayon::prelude::*;
+
+use crate::kernel::WendlandC2;
+use crate::math::{Real, Vec2};
+use crate::neighbours::NeighbourList;
+
+/// Normalised concentration gradient above which a particle is at a surface.
+pub const SURFACE_GRADIENT: Real = 0.4;
+
+/// Parameters of the relaxation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DensityRelaxation {
+    /// Time constant tau [s].
+    pub time: Real,
+    /// Apply every `interval` steps.
+    pub interval: u32,
+}
+
+impl Default for DensityRelaxation {
+    fn default() -> Self {
+        Self {
+            time: 0.1,
+            interval: 10,
+        }
+    }
+}
+
+impl DensityRelaxation {
+    /// Blend factor alpha of one application after steps of `dt` [s].
+    pub fn blend(&self, dt: Real) -> Real {
+        (self.interval as Real * dt / self.time).min(1.0)
+    }
+}
+
+/// Sigma^2 sum_j W(|x_j|) over the square lattice of spacing `spacing`
+/// (origin included): the kernel sum over volume of a particle with full
+/// support in the initial arrangement.
+pub fn lattice_sum(kernel: &WendlandC2, spacing: Real) -> Real {
+    let reach = (kernel.support() / spacing).ceil() as i32;
+    let mut sum = 0.0;
+    for a in -reach..=reach {
+        for b in -reach..=reach {
+            let r = spacing * Real::from(a).hypot(Real::from(b));
+            sum += kernel.value(r);
+        }
+    }
+    sum * spacing * spacing
+}
+
+/// Kernel-sum density sum_j m_j W_ij and the surface flag of each of the
+/// first `density.len()` (real) particles, from their full neighbour lists.
+pub fn kernel_density_and_surface(
+    pos: &[Vec2],
+    mass: &[Real],
+    rho: &[Real],
+    nl: &NeighbourList,
+    kernel: &WendlandC2,
+    density: &mut [Real],
+    surface: &mut [bool],
+) {
+    let w0 = kernel.value(0.0);
+    let supp_sq = kernel.support_sq();
+    let h = kernel.h();
+    density
+        .par_iter_mut()
+        .zip(surface.par_iter_mut())
+        .enumerate()
+        .for_each(|(i, (d, s))| {
+            let xi = pos[i];
+            let mut sum_m = mass[i] * w0;
+            let mut sum_v = mass[i] / rho[i] * w0;
+            let mut grad = Vec2::zeros();
+            for &j in nl.of(i) {
+                let j = j as usize;
+                let r = xi - pos[j];
+                let r_sq = r.norm_squared();
+                if r_sq >= supp_sq {
+                    continue;
+                }
+                let (w, f) = kernel.value_and_gradient_factor(r_sq);
+                let v = mass[j] / rho[j];
+                sum_m += mass[j] * w;
+                sum_v += v * w;
+                grad += (v * f) * r;
+            }
+            *d = sum_m;
+            *s = h * grad.norm() > SURFACE_GRADIENT * sum_v;
+        });
+}
+
+/// Move the carried density of every particle `i` with `relaxes(i)` whose
+/// support holds no surface particle a fraction `alpha` towards
+/// `density[i] / lattice`; `surface` covers all particles, images included.
+/// Returns how many particles were relaxed.
+#[allow(clippy::too_many_arguments)]
+pub fn relax(
+    pos: &[Vec2],
+    nl: &NeighbourList,
+    kernel: &WendlandC2,
+    density: &[Real],
+    surface: &[bool],
+    lattice: Real,
+    alpha: Real,
+    relaxes: impl Fn(usize) -> bool + Sync,
+    rho: &mut [Real],
+) -> usize {
+    let supp_sq = kernel.support_sq();
+    rho.par_iter_mut()
+        .enumerate()
+        .map(|(i, r)| {
+            if !relaxes(i) || surface[i] {
+                return 0;
+            }
+            let xi = pos[i];
+            let near_surface = nl
+                .of(i)
+                .iter()
+                .any(|&j| surface[j as usize] && (xi - pos[j as usize]).norm_squared() < supp_sq);
+            if near_surface {
+                return 0;
+            }
+            *r += alpha * (density[i] / lattice - *r);
+            1
+        })
+        .sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::neighbours::CellGrid;
+
+    /// A lattice block of `nx` x `ny` particles of spacing `dx`, density
+    /// `rho`, mass rho0 dx^2, with its neighbour lists.
+    fn block(nx: usize, ny: usize, dx: Real, rho: Real) -> (Vec<Vec2>, Vec<Real>, Vec<Real>, NeighbourList) {
+        let mut pos = Vec::new();
+        for a in 0..nx {
+            for b in 0..ny {
+                pos.push(Vec2::new((a as Real + 0.5) * dx, (b as Real + 0.5) * dx));
+            }
+        }
+        let n = pos.len();
+        let mut grid = CellGrid::default();
+        let radius = 3.0 * dx * 1.1;
+        grid.build(&pos, radius).unwrap();
+        let mut nl = NeighbourList::default();
+        nl.build(&grid, &pos, n, radius, 32);
+        (pos, vec![1000.0 * dx * dx; n], vec![rho; n], nl)
+    }
+
+    #[test]
+    fn the_lattice_sum_of_the_default_smoothing_length_is_the_kernel_sum_inside_a_block() {
+        let dx = 0.01;
+        let kernel = WendlandC2::new(1.5 * dx);
+        let s = lattice_sum(&kernel, dx);
+        // The lattice over-integrates the Wendland kernel at h = 1.5 dx by half a percent.
+        assert!((s - 1.00514).abs() < 2e-5, "lattice sum {s}");
+        let (pos, mass, rho, nl) = block(12, 12, dx, 1000.0);
+        let n = pos.len();
+        let (mut d, mut surf) = (vec![0.0; n], vec![false; n]);
+        kernel_density_and_surface(&pos, &mass, &rho, &nl, &kernel, &mut d, &mut surf);
+        let centre = 6 * 12 + 6;
+        assert!((d[centre] / 1000.0 - s).abs() < 1e-12);
+        assert!(!surf[centre]);
+    }
+
+    #[test]
+    fn only_the_edge_rows_of_a_block_are_surface_and_the_relaxation_leaves_a_lattice_alone() {
+        let dx = 0.01;
+        let kernel = WendlandC2::new(1.5 * dx);
+        let (pos, mass, rho0, nl) = block(14, 14, dx, 1000.0);
+        let n = pos.len();
+        let (mut d, mut surf) = (vec![0.0; n], vec![false; n]);
+        kernel_density_and_surface(&pos, &mass, &rho0, &nl, &kernel, &mut d, &mut surf);
+        let at = |a: usize, b: usize| a * 14 + b;
+        for a in 0..14 {
+            for b in 0..14 {
+                let edge = a == 0 || b == 0 || a == 13 || b == 13;
+                assert_eq!(surf[at(a, b)], edge, "particle ({a}, {b})");
+            }
+        }
+        let mut rho = rho0.clone();
+        let lattice = lattice_sum(&kernel, dx);
+        let relaxed = relax(&pos, &nl, &kernel, &d, &surf, lattice, 1.0, |_| true, &mut rho);
+        // Rows 0 (surface), 1 and 2 (a surface particle closer than 2h =
+        // 3 dx) stay out: 8 x 8 relax.
+        assert_eq!(relaxed, 64);
+        for (i, r) in rho.iter().enumerate() {
+            assert!((r - 1000.0).abs() < 1e-9, "particle {i}: {r}");
+        }
+    }
+
+    #[test]
+    fn an_expanded_interior_relaxes_to_its_kernel_sum_and_the_surface_keeps_its_density() {
+        // The block's particles sit 10 % further apart than their mass and
+        // carried density say (the submerged stream of a jump): the interior
+        // density falls to rho0 / 1.21, a fraction alpha per application.
+        let dx = 0.01;
+        let kernel = WendlandC2::new(1.5 * dx);
+        let (pos, _, rho0, nl) = block(14, 14, 1.1 * dx, 1000.0);
+        let n = pos.len();
+        let mass = vec![1000.0 * dx * dx; n];
+        let (mut d, mut surf) = (vec![0.0; n], vec![false; n]);
+        kernel_density_and_surface(&pos, &mass, &rho0, &nl, &kernel, &mut d, &mut surf);
+        let mut rho = rho0.clone();
+        let lattice = lattice_sum(&kernel, dx);
+        let alpha = 0.25;
+        relax(&pos, &nl, &kernel, &d, &surf, lattice, alpha, |_| true, &mut rho);
+        let centre = 7 * 14 + 7;
+        let target = 1000.0 / 1.21 * lattice_sum(&kernel, 1.1 * dx) / lattice;
+        assert!((d[centre] / lattice - target).abs() < 1e-9);
+        assert!((rho[centre] - (1000.0 + alpha * (target - 1000.0))).abs() < 1e-9);
+        assert_eq!(rho[0], 1000.0);
+        assert_eq!(rho[2 * 14 + 7], 1000.0);
+    }
+}
