@@ -25,6 +25,18 @@
 //! initial spacing Sigma (1.005 for h = 1.5 Sigma) makes the initial lattice
 //! an exact fixed point, so still water is left alone.
 //!
+//! At the free surface itself the kernel sum says nothing (it is truncated),
+//! but the pressure is known: the air's. A particle that rises from the
+//! interior to the surface keeps its interior offset, so its carried density
+//! falls with its truncated kernel sum (tension); the surface rows then
+//! pulled together and the measured surface sat 2-3 % below the depth of the
+//! water's volume (classical jump, 0.01 m). So a fluid particle at a surface
+//! relaxes, with the same alpha, towards the density of p0: the top row
+//! sits half a spacing below the surface, where the hydrostatic pressure is
+//! rho0 g Sigma / 2 (50 Pa at 0.01 m), against the 1e5 Pa that a kernel
+//! deficit of 0.1 means at c0 = 30 m/s. Particles between (rows 1 and 2)
+//! keep what continuity gives them.
+//!
 //! "Where the support is full": a particle is at a surface where the
 //! normalised concentration gradient h |sum_j V_j gradW_ij| / sum_j V_j W_ij
 //! exceeds [`SURFACE_GRADIENT`] (0.84 on the top row of a flat surface,
@@ -125,10 +137,19 @@ pub fn kernel_density_and_surface(
         });
 }
 
-/// Move the carried density of every particle `i` with `relaxes(i)` whose
-/// support holds no surface particle a fraction `alpha` towards
-/// `density[i] / lattice`; `surface` covers all particles, images included.
-/// Returns how many particles were relaxed.
+/// How many particles one application moved towards each target.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Relaxed {
+    /// Interior particles, towards their kernel sum.
+    pub interior: usize,
+    /// Surface particles, towards the density of the air's pressure.
+    pub surface: usize,
+}
+
+/// Move the carried density of every particle `i` with `relaxes(i)` a
+/// fraction `alpha` towards `density[i] / lattice` if its support holds no
+/// surface particle, or towards `air_density` if it is itself at a surface;
+/// `surface` covers all particles, images included.
 #[allow(clippy::too_many_arguments)]
 pub fn relax(
     pos: &[Vec2],
@@ -137,16 +158,22 @@ pub fn relax(
     density: &[Real],
     surface: &[bool],
     lattice: Real,
+    air_density: Real,
     alpha: Real,
     relaxes: impl Fn(usize) -> bool + Sync,
     rho: &mut [Real],
-) -> usize {
+) -> Relaxed {
     let supp_sq = kernel.support_sq();
-    rho.par_iter_mut()
+    let (interior, at_surface) = rho
+        .par_iter_mut()
         .enumerate()
         .map(|(i, r)| {
-            if !relaxes(i) || surface[i] {
-                return 0;
+            if !relaxes(i) {
+                return (0, 0);
+            }
+            if surface[i] {
+                *r += alpha * (air_density - *r);
+                return (0, 1);
             }
             let xi = pos[i];
             let near_surface = nl
@@ -154,12 +181,16 @@ pub fn relax(
                 .iter()
                 .any(|&j| surface[j as usize] && (xi - pos[j as usize]).norm_squared() < supp_sq);
             if near_surface {
-                return 0;
+                return (0, 0);
             }
             *r += alpha * (density[i] / lattice - *r);
-            1
+            (1, 0)
         })
-        .sum()
+        .reduce(|| (0, 0), |a, b| (a.0 + b.0, a.1 + b.1));
+    Relaxed {
+        interior,
+        surface: at_surface,
+    }
 }
 
 #[cfg(test)]
@@ -218,10 +249,17 @@ mod tests {
         }
         let mut rho = rho0.clone();
         let lattice = lattice_sum(&kernel, dx);
-        let relaxed = relax(&pos, &nl, &kernel, &d, &surf, lattice, 1.0, |_| true, &mut rho);
-        // Rows 0 (surface), 1 and 2 (a surface particle closer than 2h =
-        // 3 dx) stay out: 8 x 8 relax.
-        assert_eq!(relaxed, 64);
+        let relaxed = relax(&pos, &nl, &kernel, &d, &surf, lattice, 1000.0, 1.0, |_| true, &mut rho);
+        // Rows 1 and 2 (a surface particle closer than 2h = 3 dx) stay
+        // out: 8 x 8 relax to their kernel sum, the 52 edge particles to
+        // the air's density.
+        assert_eq!(
+            relaxed,
+            Relaxed {
+                interior: 64,
+                surface: 52
+            }
+        );
         for (i, r) in rho.iter().enumerate() {
             assert!((r - 1000.0).abs() < 1e-9, "particle {i}: {r}");
         }
@@ -242,12 +280,74 @@ mod tests {
         let mut rho = rho0.clone();
         let lattice = lattice_sum(&kernel, dx);
         let alpha = 0.25;
-        relax(&pos, &nl, &kernel, &d, &surf, lattice, alpha, |_| true, &mut rho);
+        relax(
+            &pos,
+            &nl,
+            &kernel,
+            &d,
+            &surf,
+            lattice,
+            1000.0,
+            alpha,
+            |_| true,
+            &mut rho,
+        );
         let centre = 7 * 14 + 7;
         let target = 1000.0 / 1.21 * lattice_sum(&kernel, 1.1 * dx) / lattice;
         assert!((d[centre] / lattice - target).abs() < 1e-9);
         assert!((rho[centre] - (1000.0 + alpha * (target - 1000.0))).abs() < 1e-9);
         assert_eq!(rho[0], 1000.0);
         assert_eq!(rho[2 * 14 + 7], 1000.0);
+    }
+
+    #[test]
+    fn a_surface_particle_in_tension_relaxes_to_the_air_and_its_neighbours_below_keep_theirs() {
+        // The top row of a block carries the density of its truncated kernel
+        // sum (a particle risen from the interior): 0.75 rho0, p = -5.6e4 Pa
+        // at c0 = 30 m/s.
+        let dx = 0.01;
+        let kernel = WendlandC2::new(1.5 * dx);
+        let (pos, mass, mut rho, nl) = block(14, 14, dx, 1000.0);
+        let n = pos.len();
+        let top = |a: usize| a * 14 + 13;
+        for a in 0..14 {
+            rho[top(a)] = 750.0;
+            rho[top(a) - 1] = 990.0;
+        }
+        let (mut d, mut surf) = (vec![0.0; n], vec![false; n]);
+        kernel_density_and_surface(&pos, &mass, &rho, &nl, &kernel, &mut d, &mut surf);
+        assert!(surf[top(7)] && !surf[top(7) - 1]);
+        let lattice = lattice_sum(&kernel, dx);
+        let alpha = 0.1;
+        relax(
+            &pos,
+            &nl,
+            &kernel,
+            &d,
+            &surf,
+            lattice,
+            1000.0,
+            alpha,
+            |_| true,
+            &mut rho,
+        );
+        assert!((rho[top(7)] - (750.0 + alpha * 250.0)).abs() < 1e-9);
+        assert_eq!(rho[top(7) - 1], 990.0);
+        // Not a fluid particle: left alone.
+        let mut rho2 = vec![750.0; n];
+        let none = relax(
+            &pos,
+            &nl,
+            &kernel,
+            &d,
+            &surf,
+            lattice,
+            1000.0,
+            alpha,
+            |_| false,
+            &mut rho2,
+        );
+        assert_eq!(none, Relaxed::default());
+        assert!(rho2.iter().all(|&r| r == 750.0));
     }
 }

@@ -7,7 +7,7 @@
 //! turbulent) stresses, the two-stage XSPH predictor-corrector, pressure
 //! smoothing of the non-hydrostatic pressure (and, not in the paper, the
 //! relaxation of the carried density towards the kernel sum inside the
-//! fluid), ghost-particle walls and
+//! fluid and towards the air's at its surface), ghost-particle walls and
 //! periodic boundaries, the inflow layer and outflow buffer of an open
 //! channel, and the mixing-length and k-epsilon eddy viscosities. The crate
 //! does no I/O: a [`Scene`] goes in, a [`Simulation`] advances it, and the

@@ -596,7 +596,8 @@ impl Simulation {
     }
 
     /// Move the carried density of the fluid particles with full support a
-    /// fraction `alpha` towards their kernel sum (see `density_relaxation`).
+    /// fraction `alpha` towards their kernel sum, and that of those at a
+    /// surface towards the air's (see `density_relaxation`).
     fn relax_density(&mut self, alpha: Real) {
         let n = self.particles.n_real;
         let total = self.particles.len();
@@ -616,6 +617,8 @@ impl Simulation {
             self.surface[n + k] = self.surface[src as usize];
         }
         let lattice = lattice_sum(&self.kernel, self.scene.spacing);
+        let eos = self.scene.eos;
+        let air = eos.density(eos.p0);
         let p = &mut self.particles;
         let kind = &p.kind;
         relax(
@@ -625,11 +628,11 @@ impl Simulation {
             &self.kernel_density,
             &self.surface,
             lattice,
+            air,
             alpha,
             |i| kind[i] == Kind::Fluid,
             &mut p.rho[..n],
         );
-        let eos = self.scene.eos;
         for (pp, &r) in p.p[..n].iter_mut().zip(&p.rho[..n]) {
             *pp = eos.pressure(r);
         }

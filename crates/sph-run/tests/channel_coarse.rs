@@ -51,27 +51,21 @@ fn buffers_hold_a_uniform_supercritical_stream() {
 /// The density the continuity equation carries must stay the density of the
 /// particle arrangement. On T1 at 0.015 m, 4 s: for particles away from the
 /// bed and the surface (no ghosts needed) the kernel-sum density
-/// sum_j m_j W_ij agrees with the carried density within 6 % on average over
-/// the frames at 2.5-4 s. The ratio drifts down by about 1 % per second and
-/// is an open defect, not a physical reference: tools/density_ratio.py on
-/// 6 s runs gives, at 2.5, 3, 3.5, 4, 5, 6 s, 0.961, 0.967, 0.956, 0.939,
-/// 0.911, 0.923 with the gather pass (6ba66ad) and 0.952, 0.946, 0.946,
-/// 0.950, 0.934, 0.917 with the symmetric pass, whose sums differ only in
-/// round-off (the two trajectories part, the drift does not change); with
-/// XSPH off it is the same (0.914 at 6 s). Why it drifts (session 7,
-/// following particle ids through the frames): the inflow stream is two or
-/// three particles deep at 0.015 m, so all its particles have the free
-/// surface's kernel deficit, (rho - sum_j m_j W_ij) / rho0 = +0.21, while
-/// they carry about rho0. Continuity keeps that difference along a path
-/// (its rate is the kernel sum's), so the stream's particles keep most of it
-/// when the jump submerges them: +0.19 at 4 s, +0.17 at 5 s, +0.15 at 6 s
-/// for the particles in the window at 6 s. The window fills with them as
-/// the initial water is flushed, hence the drift. The bound was 5 % until the
-/// symmetric pass put this window's mean at 0.949; the test still catches a
-/// drift twice as fast. With the renormalised gradient in continuity the
-/// particles packed without a pressure response (packing +16 % in 5 s on
-/// T1); with pressure smoothing at theta = 1 every step the ratio fell to
-/// 0.880 in these 4 s: both fail this test.
+/// sum_j m_j W_ij over the carried density, averaged over the frames at
+/// 2.5-4 s, must be the lattice sum S = 1.00514 of h = 1.5 dx (what an
+/// undisturbed lattice reads) within 1 %. With the density relaxation of
+/// the channel cases, tools/density_ratio.py on a 6 s run reads 1.004-1.005
+/// in every frame (session 8). Without it the ratio drifted down by about
+/// 1 % per second (0.952, 0.946, 0.946, 0.950, 0.934, 0.917 at 2.5, 3,
+/// 3.5, 4, 5, 6 s): the inflow stream is two or three particles deep at
+/// 0.015 m, so all its particles have the free surface's kernel deficit,
+/// (rho - sum_j m_j W_ij) / rho0 = +0.21, which plain continuity keeps
+/// along a path (its rate is the kernel sum's), and the window filled with
+/// submerged stream particles still carrying +0.15-0.19
+/// (tools/density_deficit.py, session 7). With the renormalised gradient
+/// in continuity the particles packed without a pressure response (packing
+/// +16 % in 5 s on T1); with pressure smoothing at theta = 1 every step the
+/// ratio fell to 0.880 in these 4 s: all three fail this test.
 #[test]
 fn continuity_density_tracks_the_particle_arrangement() {
     let set: Vec<String> = [
@@ -100,9 +94,10 @@ fn continuity_density_tracks_the_particle_arrangement() {
         ratios.push(ratio);
     }
     let ratio = ratios.iter().sum::<f64>() / ratios.len() as f64;
+    let lattice = 1.00514;
     assert!(
-        (ratio - 1.0).abs() < 0.06,
-        "kernel-sum / carried density = {ratio:.3} (frames: {ratios:.3?})"
+        (ratio - lattice).abs() < 0.01,
+        "kernel-sum / carried density = {ratio:.4} (frames: {ratios:.4?}), lattice {lattice}"
     );
 }
 
