@@ -11,7 +11,7 @@
 use crate::eos::LinearEos;
 use crate::inflow::Inflow;
 use crate::math::{Real, Vec2};
-use crate::outflow::{Outflow, TailgateState};
+use crate::outflow::{Outflow, StationField, TailgateState};
 use crate::particles::{Kind, Particles};
 use crate::state::OpenState;
 
@@ -81,10 +81,22 @@ impl OpenBoundaries {
 
     /// Let the outflow's tailgate (if any) adjust the buffer head from the
     /// depth at its station at `time` [s].
-    pub fn control_level(&mut self, p: &Particles, spacing: Real, time: Real) {
+    pub fn control_level(&mut self, p: &Particles, spacing: Real, time: Real, eos: &LinearEos, gravity: Vec2) {
         let Some(out) = self.outflow.as_mut() else { return };
         let Some(gate) = out.tailgate else { return };
-        let depth = gate.measure(&p.pos[..p.n_real], out.bed, spacing, &mut self.scratch);
+        let n = p.n_real;
+        let depth = if gate.momentum {
+            let vol = |i: usize| p.mass[i] / p.rho[i];
+            let field = StationField {
+                pos: &p.pos[..n],
+                vel: &p.vel[..n],
+                p: &p.p[..n],
+                vol: &vol,
+            };
+            gate.measure_momentum(&field, eos, gravity.norm())
+        } else {
+            gate.measure(&p.pos[..n], out.bed, spacing, &mut self.scratch)
+        };
         gate.update(&mut self.tailgate, out, depth, time);
     }
 

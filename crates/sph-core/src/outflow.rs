@@ -18,6 +18,17 @@
 //! lowers the buffer's head (and with it the frozen pressure, the weir
 //! level and the frozen velocity q / head) until the depth at the station
 //! is yt. It is an integral controller on a low-pass filtered depth.
+//!
+//! What it measures at the station is either the depth of the surface or,
+//! with `momentum`, the momentum depth: the subcritical depth y_M whose
+//! uniform flow carries the momentum flux the station measures,
+//! q^2 / y_M + g y_M^2 / 2 = sum_i (u_i^2 + (p_i - p0) / rho0) V_i / w.
+//! Laboratory tailwater depths are read where the velocity is uniform; 1.5 m
+//! behind the jump the flow over a frictionless bed is still the roller's
+//! wall jet (sum u^2 V / w 8 % above q^2 / y on the classical jump rung), so
+//! holding its surface at yt holds a momentum flux that, once uniform, would
+//! stand above yt. On a frictionless bed the momentum flux is what carries
+//! over unchanged to where the laboratory reads yt.
 
 use crate::eos::LinearEos;
 use crate::math::{Real, Vec2};
@@ -58,6 +69,8 @@ pub struct Tailgate {
     pub response_time: Real,
     /// Time constant of the low-pass filter on the measured depth [s].
     pub filter_time: Real,
+    /// Control the momentum depth instead of the surface depth.
+    pub momentum: bool,
 }
 
 /// The controller's state (part of a checkpoint).
@@ -133,6 +146,55 @@ impl Tailgate {
     }
 }
 
+/// The subcritical depth [m] of a uniform flow of discharge `q` [m^2/s]
+/// whose momentum flux per unit width, q^2 / y + g y^2 / 2, is `flux`
+/// [m^3/s^2]; the critical depth where `flux` is below the critical minimum.
+pub fn momentum_depth(flux: Real, q: Real, g: Real) -> Real {
+    let critical = (q * q / g).cbrt();
+    let f = |y: Real| q * q / y + 0.5 * g * y * y - flux;
+    if f(critical) >= 0.0 {
+        return critical;
+    }
+    // f rises monotonically above the critical depth: bisect, then it is exact to round-off.
+    let (mut lo, mut hi) = (critical, critical.max((2.0 * flux / g).sqrt()) * 2.0);
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if f(mid) > 0.0 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// What a [`Tailgate`] reads of the real particles.
+pub struct StationField<'a> {
+    /// Positions [m].
+    pub pos: &'a [Vec2],
+    /// Velocities [m/s].
+    pub vel: &'a [Vec2],
+    /// Pressures [Pa].
+    pub p: &'a [Real],
+    /// Volumes m / rho [m^2].
+    pub vol: &'a dyn Fn(usize) -> Real,
+}
+
+impl Tailgate {
+    /// Momentum depth at the station [m] (see the module doc): the momentum
+    /// flux of the particles in the window, per unit width, turned into the
+    /// depth of the uniform flow of the gate's discharge that carries it.
+    pub fn measure_momentum(&self, f: &StationField, eos: &LinearEos, g: Real) -> Real {
+        let (x0, x1) = (self.station_x - self.half_width, self.station_x + self.half_width);
+        let flux: Real = (0..f.pos.len())
+            .filter(|&i| (x0..x1).contains(&f.pos[i].x))
+            .map(|i| (f.vel[i].x * f.vel[i].x + (f.p[i] - eos.p0) / eos.rho0) * (f.vol)(i))
+            .sum::<Real>()
+            / (x1 - x0);
+        momentum_depth(flux, self.discharge, g)
+    }
+}
+
 impl Outflow {
     /// Hydrostatic pressure of the head yt at elevation `y` [Pa], never below p0.
     pub fn pressure(&self, y: Real, eos: &LinearEos, gravity: Vec2) -> Real {
@@ -191,7 +253,64 @@ mod tests {
             discharge: 0.064,
             response_time: 5.0,
             filter_time: 1.0,
+            momentum: false,
         }
+    }
+
+    #[test]
+    fn momentum_depth_of_uniform_flow_is_its_depth_and_a_wall_jet_reads_deeper() {
+        let (q, g) = (0.0595, 9.81);
+        // Subcritical depths (the critical depth is 0.0712 m).
+        for y in [0.08, 0.1663, 0.3] {
+            let flux = q * q / y + 0.5 * g * y * y;
+            assert!((momentum_depth(flux, q, g) - y).abs() < 1e-12, "{y}");
+        }
+        // Below the critical minimum: the critical depth.
+        let yc = (q * q / g).cbrt();
+        assert!((momentum_depth(0.0, q, g) - yc).abs() < 1e-15);
+        // A window of still-to-uniform water 0.16 deep, u = q / 0.16, hydrostatic p.
+        let eos = LinearEos {
+            rho0: 1000.0,
+            c0: 30.0,
+            p0: 0.0,
+        };
+        let dx = 0.01;
+        let gate = Tailgate {
+            discharge: 0.16 * 0.4,
+            ..gate()
+        };
+        let (mut pos, mut p) = (Vec::new(), Vec::new());
+        for c in 0..10 {
+            for j in 0..16 {
+                let y = (j as Real + 0.5) * dx;
+                pos.push(Vec2::new(1.62 + (c as Real + 0.5) * dx, y));
+                p.push(1000.0 * g * (0.16 - y));
+            }
+        }
+        let vol = |_: usize| dx * dx;
+        let uniform = vec![Vec2::new(0.4, 0.0); pos.len()];
+        let field = StationField {
+            pos: &pos,
+            vel: &uniform,
+            p: &p,
+            vol: &vol,
+        };
+        // The midpoint rule on the hydrostatic column is exact (linear p):
+        // the momentum depth is the depth.
+        let read = gate.measure_momentum(&field, &eos, g);
+        assert!((read - 0.16).abs() < 1e-9, "{read}");
+        // The same discharge as a wall jet (u from 0.6 at the bed to 0.2 at
+        // the surface, beta = 1.083): more momentum flux, a uniform
+        // equivalent 1.5 mm (0.9 %) deeper.
+        let jet: Vec<Vec2> = pos.iter().map(|x| Vec2::new(0.6 - 0.4 * x.y / 0.16, 0.0)).collect();
+        let field = StationField { vel: &jet, ..field };
+        let beta = jet.iter().map(|v| v.x * v.x).sum::<Real>() * dx * dx / 0.1 / (0.064 * 0.064 / 0.16);
+        let read = gate.measure_momentum(&field, &eos, g);
+        let expected = momentum_depth(beta * 0.064 * 0.064 / 0.16 + 0.5 * g * 0.16 * 0.16, 0.064, g);
+        assert!(
+            beta > 1.08 && (read - expected).abs() < 1e-12 && read > 0.161,
+            "beta {beta}, read {read}"
+        );
     }
 
     #[test]

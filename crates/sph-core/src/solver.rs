@@ -839,7 +839,8 @@ impl Simulation {
         self.images.clear();
         if !self.open.is_empty() {
             let (dx, h, eos, g) = (self.scene.spacing, self.scene.h, self.scene.eos, self.scene.gravity);
-            self.open.control_level(&self.particles, dx, self.time);
+            self.open
+                .control_level(&self.particles, dx, self.time, &self.scene.eos, self.scene.gravity);
             self.open.exchange(&mut self.particles, dx, h, &eos, g);
         }
         let n = self.particles.n_real;

@@ -383,7 +383,23 @@ pub enum SceneSection {
         /// Integral time of the tailgate [s].
         #[serde(default = "default_tailgate_response")]
         tailgate_response: f64,
+        /// What the tailgate holds at yt: `momentum` (the momentum depth,
+        /// the uniform-flow depth of the station's momentum flux) or `depth`
+        /// (the surface).
+        #[serde(default)]
+        tailgate_measure: TailgateMeasure,
     },
+}
+
+/// What the tailgate measures at its station.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum TailgateMeasure {
+    /// The momentum depth (see `sph_core::Tailgate::measure_momentum`).
+    #[default]
+    Momentum,
+    /// The surface depth.
+    Depth,
 }
 
 fn default_tailgate_station() -> f64 {

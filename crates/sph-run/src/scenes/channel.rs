@@ -82,9 +82,10 @@ pub struct ChannelSpec {
     pub initially_dry: bool,
     /// Outflow buffer holds the tailwater level like a tailgate.
     pub weir: bool,
-    /// Level control: station distance upstream of the outflow section [m]
-    /// and integral time [s].
-    pub tailgate: Option<(f64, f64)>,
+    /// Level control: station distance upstream of the outflow section [m],
+    /// integral time [s], and whether it holds the momentum depth (else the
+    /// surface depth).
+    pub tailgate: Option<(f64, f64, bool)>,
 }
 
 /// Build the channel into `scene`.
@@ -105,13 +106,14 @@ pub fn build(scene: &mut Scene, spec: &ChannelSpec) -> ChannelGeometry {
         depth: spec.yt,
         velocity: spec.vt,
         weir: spec.weir,
-        tailgate: spec.tailgate.map(|(station, response)| Tailgate {
+        tailgate: spec.tailgate.map(|(station, response, momentum)| Tailgate {
             station_x: spec.length - 2.0 * h - station,
             half_width: 0.05,
             target: spec.yt,
             discharge: spec.vt * spec.yt,
             response_time: response,
             filter_time: 1.0,
+            momentum,
         }),
     };
     let margin = inflow.width(dx, h) + 3.0 * h;

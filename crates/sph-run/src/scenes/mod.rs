@@ -15,7 +15,7 @@ use sph_core::{
     Vec2, Wall,
 };
 
-use crate::case::{BedCondition, Case, SceneSection, TurbulenceModel};
+use crate::case::{BedCondition, Case, SceneSection, TailgateMeasure, TurbulenceModel};
 
 pub use channel::{ChannelGeometry, ChannelSpec};
 
@@ -123,6 +123,7 @@ pub fn build_scene(case: &Case) -> BuiltScene {
             tailgate,
             tailgate_station,
             tailgate_response,
+            tailgate_measure,
         } => {
             let step_x = step_x.filter(|_| *step_height > 0.0);
             let spec = ChannelSpec {
@@ -137,7 +138,11 @@ pub fn build_scene(case: &Case) -> BuiltScene {
                 initial_jump_x: initial_jump_x.or(step_x).unwrap_or(0.5 * length),
                 initially_dry: *initially_dry,
                 weir: *tailwater_weir,
-                tailgate: tailgate.then_some((*tailgate_station, *tailgate_response)),
+                tailgate: tailgate.then_some((
+                    *tailgate_station,
+                    *tailgate_response,
+                    *tailgate_measure == TailgateMeasure::Momentum,
+                )),
                 slip: match bed {
                     BedCondition::NoSlip => Slip::NoSlip,
                     BedCondition::FreeSlip => Slip::FreeSlip,
