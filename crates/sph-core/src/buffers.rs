@@ -85,6 +85,7 @@ impl OpenBoundaries {
         let Some(out) = self.outflow.as_mut() else { return };
         let Some(gate) = out.tailgate else { return };
         let n = p.n_real;
+        let surface = gate.measure(&p.pos[..n], out.bed, spacing, &mut self.scratch);
         let depth = if gate.momentum {
             let vol = |i: usize| p.mass[i] / p.rho[i];
             let field = StationField {
@@ -95,9 +96,9 @@ impl OpenBoundaries {
             };
             gate.measure_momentum(&field, eos, gravity.norm())
         } else {
-            gate.measure(&p.pos[..n], out.bed, spacing, &mut self.scratch)
+            surface
         };
-        gate.update(&mut self.tailgate, out, depth, time);
+        gate.update(&mut self.tailgate, out, depth, surface, time);
     }
 
     /// The running state (for a checkpoint).

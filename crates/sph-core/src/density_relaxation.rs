@@ -41,6 +41,10 @@
 //! normalised concentration gradient h |sum_j V_j gradW_ij| / sum_j V_j W_ij
 //! exceeds [`SURFACE_GRADIENT`] (0.84 on the top row of a flat surface,
 //! 0.12 one row below it, 0.1-0.2 inside a lattice jittered by 0.1 Sigma);
+//! a particle whose sum_j V_j W_ij is below [`SURFACE_SUPPORT`] is also at a
+//! surface (a thin sheet or filament has no gradient across it: with the
+//! gradient alone, T2 relaxed such a particle to its truncated kernel sum,
+//! 0.70 rho0, and stopped at 33.4 s);
 //! a fluid particle relaxes only if neither it nor any particle within its
 //! support (wall images take their source's flag) is at a surface. That
 //! excludes the two rows the kernel truncates and the third (the top row
@@ -55,6 +59,13 @@ use crate::neighbours::NeighbourList;
 
 /// Normalised concentration gradient above which a particle is at a surface.
 pub const SURFACE_GRADIENT: Real = 0.4;
+
+/// Kernel sum over volume sum_j V_j W_ij (i included) below which a particle
+/// is at a surface whatever its gradient: a thin sheet or filament of
+/// water has no concentration gradient across it (its two sides cancel)
+/// but a truncated support (one row alone: 0.44). A flat surface's top row
+/// has 0.75, the row below it 0.99.
+pub const SURFACE_SUPPORT: Real = 0.8;
 
 /// Parameters of the relaxation.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -133,7 +144,7 @@ pub fn kernel_density_and_surface(
                 grad += (v * f) * r;
             }
             *d = sum_m;
-            *s = h * grad.norm() > SURFACE_GRADIENT * sum_v;
+            *s = h * grad.norm() > SURFACE_GRADIENT * sum_v || sum_v < SURFACE_SUPPORT;
         });
 }
 
@@ -298,6 +309,20 @@ mod tests {
         assert!((rho[centre] - (1000.0 + alpha * (target - 1000.0))).abs() < 1e-9);
         assert_eq!(rho[0], 1000.0);
         assert_eq!(rho[2 * 14 + 7], 1000.0);
+    }
+
+    #[test]
+    fn every_particle_of_a_thin_sheet_is_at_a_surface() {
+        // One row and two rows alone: no gradient across them, but truncated supports.
+        let dx = 0.01;
+        let kernel = WendlandC2::new(1.5 * dx);
+        for rows in [1, 2] {
+            let (pos, mass, rho, nl) = block(20, rows, dx, 1000.0);
+            let n = pos.len();
+            let (mut d, mut surf) = (vec![0.0; n], vec![false; n]);
+            kernel_density_and_surface(&pos, &mass, &rho, &nl, &kernel, &mut d, &mut surf);
+            assert!(surf.iter().all(|&s| s), "{rows} rows: {surf:?}");
+        }
     }
 
     #[test]

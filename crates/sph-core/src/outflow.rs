@@ -92,13 +92,16 @@ impl Tailgate {
     pub const RANGE: Real = 1.5;
 
     /// Update the buffer `out` at `time` from the depth `measured` at the
-    /// station [m].
-    pub fn update(&self, state: &mut TailgateState, out: &mut Outflow, measured: Real, time: Real) {
+    /// station [m] (the surface or the momentum depth); `surface` is the
+    /// surface depth there, which decides when the controller engages (the
+    /// momentum depth of the first surge passing a station still filling
+    /// read above yt, and the head then wound up to 1.26 yt on T1 by 14 s).
+    pub fn update(&self, state: &mut TailgateState, out: &mut Outflow, measured: Real, surface: Real, time: Real) {
         let dt = (time - state.last_time).max(0.0);
         state.last_time = time;
         let filtered = match state.filtered {
             None => {
-                if measured >= Self::ENGAGE * self.target {
+                if surface >= Self::ENGAGE * self.target {
                     state.filtered = Some(measured);
                 }
                 return;
@@ -351,15 +354,19 @@ mod tests {
         };
         let mut state = TailgateState::default();
         // A dry station: nothing moves.
-        g.update(&mut state, &mut out, 0.05, 1.0);
+        g.update(&mut state, &mut out, 0.05, 0.05, 1.0);
+        assert_eq!((state.filtered, out.depth), (None, 0.16));
+        // A surge passing the station reads a deep momentum depth while the
+        // surface is still low: the controller waits for the surface.
+        g.update(&mut state, &mut out, 0.2, 0.05, 1.0);
         assert_eq!((state.filtered, out.depth), (None, 0.16));
         // 5 % too deep for 1 s: the head falls by 0.05 * 0.16 * 1 / 5.
-        g.update(&mut state, &mut out, 0.168, 2.0);
-        g.update(&mut state, &mut out, 0.168, 3.0);
+        g.update(&mut state, &mut out, 0.168, 0.168, 2.0);
+        g.update(&mut state, &mut out, 0.168, 0.168, 3.0);
         assert!((out.depth - (0.16 - 0.008 / 5.0)).abs() < 1e-12, "{}", out.depth);
         assert!((out.velocity - 0.064 / out.depth).abs() < 1e-12);
         // The head never leaves its range.
-        g.update(&mut state, &mut out, 1.0, 1000.0);
+        g.update(&mut state, &mut out, 1.0, 1.0, 1000.0);
         assert!((out.depth - 0.16 / Tailgate::RANGE).abs() < 1e-12);
     }
 }
