@@ -41,8 +41,8 @@
 //! normalised concentration gradient h |sum_j V_j gradW_ij| / sum_j V_j W_ij
 //! exceeds [`SURFACE_GRADIENT`] (0.84 on the top row of a flat surface,
 //! 0.12 one row below it, 0.1-0.2 inside a lattice jittered by 0.1 Sigma);
-//! a particle whose sum_j V_j W_ij is below [`SURFACE_SUPPORT`] is also at a
-//! surface (a thin sheet or filament has no gradient across it: with the
+//! a particle whose number density Sigma^2 sum_j W_ij is below
+//! [`SURFACE_NUMBER_DENSITY`] is also at a surface (a thin sheet or filament has no gradient across it: with the
 //! gradient alone, T2 relaxed such a particle to its truncated kernel sum,
 //! 0.70 rho0, and stopped at 33.4 s);
 //! a fluid particle relaxes only if neither it nor any particle within its
@@ -60,12 +60,16 @@ use crate::neighbours::NeighbourList;
 /// Normalised concentration gradient above which a particle is at a surface.
 pub const SURFACE_GRADIENT: Real = 0.4;
 
-/// Kernel sum over volume sum_j V_j W_ij (i included) below which a particle
-/// is at a surface whatever its gradient: a thin sheet or filament of
-/// water has no concentration gradient across it (its two sides cancel)
-/// but a truncated support (one row alone: 0.44). A flat surface's top row
-/// has 0.75, the row below it 0.99.
-pub const SURFACE_SUPPORT: Real = 0.8;
+/// Number density Sigma^2 sum_j W_ij (i included, Sigma the initial
+/// spacing) below which a particle is at a surface whatever its gradient: a
+/// thin sheet or filament of water has no concentration gradient across it
+/// (its two sides cancel) but a truncated support (one row alone: 0.44). A
+/// flat surface's top row has 0.75, the lattice 1.005, and the submerged
+/// stream that the relaxation has to reach 0.8-0.85. (The carried volumes
+/// m/rho would not do: that stream's sum_j V_j W_ij is 0.8-0.85 too, and
+/// with a threshold of 0.8 on it the relaxation left T1's tailwater at
+/// kernel/carried 0.80-0.90.)
+pub const SURFACE_NUMBER_DENSITY: Real = 0.6;
 
 /// Parameters of the relaxation.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -108,13 +112,16 @@ pub fn lattice_sum(kernel: &WendlandC2, spacing: Real) -> Real {
 }
 
 /// Kernel-sum density sum_j m_j W_ij and the surface flag of each of the
-/// first `density.len()` (real) particles, from their full neighbour lists.
+/// first `density.len()` (real) particles, from their full neighbour lists;
+/// `spacing` is the initial particle spacing Sigma.
+#[allow(clippy::too_many_arguments)]
 pub fn kernel_density_and_surface(
     pos: &[Vec2],
     mass: &[Real],
     rho: &[Real],
     nl: &NeighbourList,
     kernel: &WendlandC2,
+    spacing: Real,
     density: &mut [Real],
     surface: &mut [bool],
 ) {
@@ -129,6 +136,7 @@ pub fn kernel_density_and_surface(
             let xi = pos[i];
             let mut sum_m = mass[i] * w0;
             let mut sum_v = mass[i] / rho[i] * w0;
+            let mut sum_w = w0;
             let mut grad = Vec2::zeros();
             for &j in nl.of(i) {
                 let j = j as usize;
@@ -141,10 +149,11 @@ pub fn kernel_density_and_surface(
                 let v = mass[j] / rho[j];
                 sum_m += mass[j] * w;
                 sum_v += v * w;
+                sum_w += w;
                 grad += (v * f) * r;
             }
             *d = sum_m;
-            *s = h * grad.norm() > SURFACE_GRADIENT * sum_v || sum_v < SURFACE_SUPPORT;
+            *s = h * grad.norm() > SURFACE_GRADIENT * sum_v || spacing * spacing * sum_w < SURFACE_NUMBER_DENSITY;
         });
 }
 
@@ -237,7 +246,7 @@ mod tests {
         let (pos, mass, rho, nl) = block(12, 12, dx, 1000.0);
         let n = pos.len();
         let (mut d, mut surf) = (vec![0.0; n], vec![false; n]);
-        kernel_density_and_surface(&pos, &mass, &rho, &nl, &kernel, &mut d, &mut surf);
+        kernel_density_and_surface(&pos, &mass, &rho, &nl, &kernel, dx, &mut d, &mut surf);
         let centre = 6 * 12 + 6;
         assert!((d[centre] / 1000.0 - s).abs() < 1e-12);
         assert!(!surf[centre]);
@@ -250,7 +259,7 @@ mod tests {
         let (pos, mass, rho0, nl) = block(14, 14, dx, 1000.0);
         let n = pos.len();
         let (mut d, mut surf) = (vec![0.0; n], vec![false; n]);
-        kernel_density_and_surface(&pos, &mass, &rho0, &nl, &kernel, &mut d, &mut surf);
+        kernel_density_and_surface(&pos, &mass, &rho0, &nl, &kernel, dx, &mut d, &mut surf);
         let at = |a: usize, b: usize| a * 14 + b;
         for a in 0..14 {
             for b in 0..14 {
@@ -287,7 +296,7 @@ mod tests {
         let n = pos.len();
         let mass = vec![1000.0 * dx * dx; n];
         let (mut d, mut surf) = (vec![0.0; n], vec![false; n]);
-        kernel_density_and_surface(&pos, &mass, &rho0, &nl, &kernel, &mut d, &mut surf);
+        kernel_density_and_surface(&pos, &mass, &rho0, &nl, &kernel, dx, &mut d, &mut surf);
         let mut rho = rho0.clone();
         let lattice = lattice_sum(&kernel, dx);
         let alpha = 0.25;
@@ -320,7 +329,7 @@ mod tests {
             let (pos, mass, rho, nl) = block(20, rows, dx, 1000.0);
             let n = pos.len();
             let (mut d, mut surf) = (vec![0.0; n], vec![false; n]);
-            kernel_density_and_surface(&pos, &mass, &rho, &nl, &kernel, &mut d, &mut surf);
+            kernel_density_and_surface(&pos, &mass, &rho, &nl, &kernel, dx, &mut d, &mut surf);
             assert!(surf.iter().all(|&s| s), "{rows} rows: {surf:?}");
         }
     }
@@ -340,7 +349,7 @@ mod tests {
             rho[top(a) - 1] = 990.0;
         }
         let (mut d, mut surf) = (vec![0.0; n], vec![false; n]);
-        kernel_density_and_surface(&pos, &mass, &rho, &nl, &kernel, &mut d, &mut surf);
+        kernel_density_and_surface(&pos, &mass, &rho, &nl, &kernel, dx, &mut d, &mut surf);
         assert!(surf[top(7)] && !surf[top(7) - 1]);
         let lattice = lattice_sum(&kernel, dx);
         let alpha = 0.1;

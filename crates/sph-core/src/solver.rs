@@ -610,6 +610,7 @@ impl Simulation {
             &p.rho,
             &self.nl,
             &self.kernel,
+            self.scene.spacing,
             &mut self.kernel_density,
             &mut self.surface[..n],
         );
