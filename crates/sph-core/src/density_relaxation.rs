@@ -42,7 +42,8 @@
 //! exceeds [`SURFACE_GRADIENT`] (0.84 on the top row of a flat surface,
 //! 0.12 one row below it, 0.1-0.2 inside a lattice jittered by 0.1 Sigma);
 //! a particle whose number density Sigma^2 sum_j W_ij is below
-//! [`SURFACE_NUMBER_DENSITY`] is also at a surface (a thin sheet or filament has no gradient across it: with the
+//! [`SURFACE_NUMBER_DENSITY`], or that has fewer than [`SURFACE_NEIGHBOURS`]
+//! neighbours (a clump), is also at a surface (a thin sheet or filament has no gradient across it: with the
 //! gradient alone, T2 relaxed such a particle to its truncated kernel sum,
 //! 0.70 rho0, and stopped at 33.4 s);
 //! a fluid particle relaxes only if neither it nor any particle within its
@@ -70,6 +71,15 @@ pub const SURFACE_GRADIENT: Real = 0.4;
 /// with a threshold of 0.8 on it the relaxation left T1's tailwater at
 /// kernel/carried 0.80-0.90.)
 pub const SURFACE_NUMBER_DENSITY: Real = 0.6;
+
+/// Fewest neighbours within the support (i excluded) of a particle that is
+/// not at a surface. A full support holds 28 on the lattice of h = 1.5
+/// Sigma, the row under a flat surface 23, the submerged stream (27 %
+/// sparser) about 22; a clump of three particles pressed together in the
+/// roller had its number density from its own overlap (3 Sigma^2 W(0) =
+/// 0.74) and no gradient, was taken for interior and relaxed to its
+/// kernel sum, 0.79 rho0 (T1 at 51.6 and 64.7 s, session 8).
+pub const SURFACE_NEIGHBOURS: usize = 12;
 
 /// Parameters of the relaxation.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -137,6 +147,7 @@ pub fn kernel_density_and_surface(
             let mut sum_m = mass[i] * w0;
             let mut sum_v = mass[i] / rho[i] * w0;
             let mut sum_w = w0;
+            let mut count = 0;
             let mut grad = Vec2::zeros();
             for &j in nl.of(i) {
                 let j = j as usize;
@@ -150,10 +161,13 @@ pub fn kernel_density_and_surface(
                 sum_m += mass[j] * w;
                 sum_v += v * w;
                 sum_w += w;
+                count += 1;
                 grad += (v * f) * r;
             }
             *d = sum_m;
-            *s = h * grad.norm() > SURFACE_GRADIENT * sum_v || spacing * spacing * sum_w < SURFACE_NUMBER_DENSITY;
+            *s = h * grad.norm() > SURFACE_GRADIENT * sum_v
+                || spacing * spacing * sum_w < SURFACE_NUMBER_DENSITY
+                || count < SURFACE_NEIGHBOURS;
         });
 }
 
@@ -332,6 +346,29 @@ mod tests {
             kernel_density_and_surface(&pos, &mass, &rho, &nl, &kernel, dx, &mut d, &mut surf);
             assert!(surf.iter().all(|&s| s), "{rows} rows: {surf:?}");
         }
+    }
+
+    #[test]
+    fn a_clump_of_three_is_at_a_surface() {
+        // Three particles pressed within a tenth of a spacing of each other,
+        // nothing else near: no gradient, number density 0.74 from their
+        // own overlap, two neighbours each.
+        let dx = 0.01;
+        let kernel = WendlandC2::new(1.5 * dx);
+        let pos = vec![Vec2::new(0.5, 0.5), Vec2::new(0.5005, 0.5), Vec2::new(0.50025, 0.5004)];
+        let mut grid = CellGrid::default();
+        let radius = 3.3 * dx;
+        grid.build(&pos, radius).unwrap();
+        let mut nl = NeighbourList::default();
+        nl.build(&grid, &pos, 3, radius, 8);
+        let (mass, rho) = (vec![0.1; 3], vec![1000.0; 3]);
+        let (mut d, mut surf) = (vec![0.0; 3], vec![false; 3]);
+        kernel_density_and_surface(&pos, &mass, &rho, &nl, &kernel, dx, &mut d, &mut surf);
+        assert_eq!(surf, vec![true; 3]);
+        assert!(
+            dx * dx * d[0] / 0.1 > SURFACE_NUMBER_DENSITY,
+            "the number density alone would miss it"
+        );
     }
 
     #[test]
