@@ -87,12 +87,12 @@ impl OpenBoundaries {
         let n = p.n_real;
         let surface = gate.measure(&p.pos[..n], out.bed, spacing, &mut self.scratch);
         let depth = if gate.momentum {
-            let vol = |i: usize| p.mass[i] / p.rho[i];
             let field = StationField {
                 pos: &p.pos[..n],
                 vel: &p.vel[..n],
                 p: &p.p[..n],
-                vol: &vol,
+                mass: &p.mass[..n],
+                rho: &p.rho[..n],
             };
             gate.measure_momentum(&field, eos, gravity.norm())
         } else {

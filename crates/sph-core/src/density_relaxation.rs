@@ -250,6 +250,47 @@ mod tests {
         (pos, vec![1000.0 * dx * dx; n], vec![rho; n], nl)
     }
 
+    /// Kernel-sum densities and surface flags of all particles (initial spacing `dx`).
+    fn flags(
+        pos: &[Vec2],
+        mass: &[Real],
+        rho: &[Real],
+        nl: &NeighbourList,
+        kernel: &WendlandC2,
+        dx: Real,
+    ) -> (Vec<Real>, Vec<bool>) {
+        let n = pos.len();
+        let (mut d, mut surf) = (vec![0.0; n], vec![false; n]);
+        kernel_density_and_surface(pos, mass, rho, nl, kernel, dx, &mut d, &mut surf);
+        (d, surf)
+    }
+
+    /// One application of the relaxation at initial spacing `dx`, air at 1000 kg/m^3.
+    #[allow(clippy::too_many_arguments)]
+    fn relax_at(
+        pos: &[Vec2],
+        nl: &NeighbourList,
+        kernel: &WendlandC2,
+        dx: Real,
+        (d, surf): &(Vec<Real>, Vec<bool>),
+        alpha: Real,
+        relaxes: impl Fn(usize) -> bool + Sync,
+        rho: &mut [Real],
+    ) -> Relaxed {
+        relax(
+            pos,
+            nl,
+            kernel,
+            d,
+            surf,
+            lattice_sum(kernel, dx),
+            1000.0,
+            alpha,
+            relaxes,
+            rho,
+        )
+    }
+
     #[test]
     fn the_lattice_sum_of_the_default_smoothing_length_is_the_kernel_sum_inside_a_block() {
         let dx = 0.01;
@@ -258,9 +299,7 @@ mod tests {
         // The lattice over-integrates the Wendland kernel at h = 1.5 dx by half a percent.
         assert!((s - 1.00514).abs() < 2e-5, "lattice sum {s}");
         let (pos, mass, rho, nl) = block(12, 12, dx, 1000.0);
-        let n = pos.len();
-        let (mut d, mut surf) = (vec![0.0; n], vec![false; n]);
-        kernel_density_and_surface(&pos, &mass, &rho, &nl, &kernel, dx, &mut d, &mut surf);
+        let (d, surf) = flags(&pos, &mass, &rho, &nl, &kernel, dx);
         let centre = 6 * 12 + 6;
         assert!((d[centre] / 1000.0 - s).abs() < 1e-12);
         assert!(!surf[centre]);
@@ -271,19 +310,16 @@ mod tests {
         let dx = 0.01;
         let kernel = WendlandC2::new(1.5 * dx);
         let (pos, mass, rho0, nl) = block(14, 14, dx, 1000.0);
-        let n = pos.len();
-        let (mut d, mut surf) = (vec![0.0; n], vec![false; n]);
-        kernel_density_and_surface(&pos, &mass, &rho0, &nl, &kernel, dx, &mut d, &mut surf);
+        let f = flags(&pos, &mass, &rho0, &nl, &kernel, dx);
         let at = |a: usize, b: usize| a * 14 + b;
         for a in 0..14 {
             for b in 0..14 {
                 let edge = a == 0 || b == 0 || a == 13 || b == 13;
-                assert_eq!(surf[at(a, b)], edge, "particle ({a}, {b})");
+                assert_eq!(f.1[at(a, b)], edge, "particle ({a}, {b})");
             }
         }
         let mut rho = rho0.clone();
-        let lattice = lattice_sum(&kernel, dx);
-        let relaxed = relax(&pos, &nl, &kernel, &d, &surf, lattice, 1000.0, 1.0, |_| true, &mut rho);
+        let relaxed = relax_at(&pos, &nl, &kernel, dx, &f, 1.0, |_| true, &mut rho);
         // Rows 1 and 2 (a surface particle closer than 2h = 3 dx) stay
         // out: 8 x 8 relax to their kernel sum, the 52 edge particles to
         // the air's density.
@@ -307,28 +343,15 @@ mod tests {
         let dx = 0.01;
         let kernel = WendlandC2::new(1.5 * dx);
         let (pos, _, rho0, nl) = block(14, 14, 1.1 * dx, 1000.0);
-        let n = pos.len();
-        let mass = vec![1000.0 * dx * dx; n];
-        let (mut d, mut surf) = (vec![0.0; n], vec![false; n]);
-        kernel_density_and_surface(&pos, &mass, &rho0, &nl, &kernel, dx, &mut d, &mut surf);
+        let mass = vec![1000.0 * dx * dx; pos.len()];
+        let f = flags(&pos, &mass, &rho0, &nl, &kernel, dx);
         let mut rho = rho0.clone();
-        let lattice = lattice_sum(&kernel, dx);
         let alpha = 0.25;
-        relax(
-            &pos,
-            &nl,
-            &kernel,
-            &d,
-            &surf,
-            lattice,
-            1000.0,
-            alpha,
-            |_| true,
-            &mut rho,
-        );
+        relax_at(&pos, &nl, &kernel, dx, &f, alpha, |_| true, &mut rho);
         let centre = 7 * 14 + 7;
+        let lattice = lattice_sum(&kernel, dx);
         let target = 1000.0 / 1.21 * lattice_sum(&kernel, 1.1 * dx) / lattice;
-        assert!((d[centre] / lattice - target).abs() < 1e-9);
+        assert!((f.0[centre] / lattice - target).abs() < 1e-9);
         assert!((rho[centre] - (1000.0 + alpha * (target - 1000.0))).abs() < 1e-9);
         assert_eq!(rho[0], 1000.0);
         assert_eq!(rho[2 * 14 + 7], 1000.0);
@@ -341,9 +364,7 @@ mod tests {
         let kernel = WendlandC2::new(1.5 * dx);
         for rows in [1, 2] {
             let (pos, mass, rho, nl) = block(20, rows, dx, 1000.0);
-            let n = pos.len();
-            let (mut d, mut surf) = (vec![0.0; n], vec![false; n]);
-            kernel_density_and_surface(&pos, &mass, &rho, &nl, &kernel, dx, &mut d, &mut surf);
+            let (_, surf) = flags(&pos, &mass, &rho, &nl, &kernel, dx);
             assert!(surf.iter().all(|&s| s), "{rows} rows: {surf:?}");
         }
     }
@@ -361,9 +382,7 @@ mod tests {
         grid.build(&pos, radius).unwrap();
         let mut nl = NeighbourList::default();
         nl.build(&grid, &pos, 3, radius, 8);
-        let (mass, rho) = (vec![0.1; 3], vec![1000.0; 3]);
-        let (mut d, mut surf) = (vec![0.0; 3], vec![false; 3]);
-        kernel_density_and_surface(&pos, &mass, &rho, &nl, &kernel, dx, &mut d, &mut surf);
+        let (d, surf) = flags(&pos, &[0.1; 3], &[1000.0; 3], &nl, &kernel, dx);
         assert_eq!(surf, vec![true; 3]);
         assert!(
             dx * dx * d[0] / 0.1 > SURFACE_NUMBER_DENSITY,
@@ -379,45 +398,20 @@ mod tests {
         let dx = 0.01;
         let kernel = WendlandC2::new(1.5 * dx);
         let (pos, mass, mut rho, nl) = block(14, 14, dx, 1000.0);
-        let n = pos.len();
         let top = |a: usize| a * 14 + 13;
         for a in 0..14 {
             rho[top(a)] = 750.0;
             rho[top(a) - 1] = 990.0;
         }
-        let (mut d, mut surf) = (vec![0.0; n], vec![false; n]);
-        kernel_density_and_surface(&pos, &mass, &rho, &nl, &kernel, dx, &mut d, &mut surf);
-        assert!(surf[top(7)] && !surf[top(7) - 1]);
-        let lattice = lattice_sum(&kernel, dx);
+        let f = flags(&pos, &mass, &rho, &nl, &kernel, dx);
+        assert!(f.1[top(7)] && !f.1[top(7) - 1]);
         let alpha = 0.1;
-        relax(
-            &pos,
-            &nl,
-            &kernel,
-            &d,
-            &surf,
-            lattice,
-            1000.0,
-            alpha,
-            |_| true,
-            &mut rho,
-        );
+        relax_at(&pos, &nl, &kernel, dx, &f, alpha, |_| true, &mut rho);
         assert!((rho[top(7)] - (750.0 + alpha * 250.0)).abs() < 1e-9);
         assert_eq!(rho[top(7) - 1], 990.0);
         // Not a fluid particle: left alone.
-        let mut rho2 = vec![750.0; n];
-        let none = relax(
-            &pos,
-            &nl,
-            &kernel,
-            &d,
-            &surf,
-            lattice,
-            1000.0,
-            alpha,
-            |_| false,
-            &mut rho2,
-        );
+        let mut rho2 = vec![750.0; pos.len()];
+        let none = relax_at(&pos, &nl, &kernel, dx, &f, alpha, |_| false, &mut rho2);
         assert_eq!(none, Relaxed::default());
         assert!(rho2.iter().all(|&r| r == 750.0));
     }

@@ -179,8 +179,10 @@ pub struct StationField<'a> {
     pub vel: &'a [Vec2],
     /// Pressures [Pa].
     pub p: &'a [Real],
-    /// Volumes m / rho [m^2].
-    pub vol: &'a dyn Fn(usize) -> Real,
+    /// Masses [kg/m].
+    pub mass: &'a [Real],
+    /// Densities [kg/m^3].
+    pub rho: &'a [Real],
 }
 
 impl Tailgate {
@@ -191,7 +193,7 @@ impl Tailgate {
         let (x0, x1) = (self.station_x - self.half_width, self.station_x + self.half_width);
         let flux: Real = (0..f.pos.len())
             .filter(|&i| (x0..x1).contains(&f.pos[i].x))
-            .map(|i| (f.vel[i].x * f.vel[i].x + (f.p[i] - eos.p0) / eos.rho0) * (f.vol)(i))
+            .map(|i| (f.vel[i].x * f.vel[i].x + (f.p[i] - eos.p0) / eos.rho0) * f.mass[i] / f.rho[i])
             .sum::<Real>()
             / (x1 - x0);
         momentum_depth(flux, self.discharge, g)
@@ -290,13 +292,14 @@ mod tests {
                 p.push(1000.0 * g * (0.16 - y));
             }
         }
-        let vol = |_: usize| dx * dx;
+        let (mass, rho) = (vec![1000.0 * dx * dx; pos.len()], vec![1000.0; pos.len()]);
         let uniform = vec![Vec2::new(0.4, 0.0); pos.len()];
         let field = StationField {
             pos: &pos,
             vel: &uniform,
             p: &p,
-            vol: &vol,
+            mass: &mass,
+            rho: &rho,
         };
         // The midpoint rule on the hydrostatic column is exact (linear p):
         // the momentum depth is the depth.

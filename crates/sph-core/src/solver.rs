@@ -138,6 +138,8 @@ pub struct Simulation {
     /// surface flags of all (images take their source's).
     kernel_density: Vec<Real>,
     surface: Vec<bool>,
+    /// Sigma^2 sum W over the initial lattice (the relaxation's target scale).
+    lattice_sum: Real,
     open: OpenBoundaries,
     gradients: Vec<VelocityGradient>,
     keps_rates: Vec<KEpsRates>,
@@ -218,6 +220,7 @@ impl Simulation {
             scratch: Vec::new(),
             kernel_density: Vec::new(),
             surface: Vec::new(),
+            lattice_sum: lattice_sum(&kernel, scene.spacing),
             open,
             gradients: Vec::new(),
             keps_rates: Vec::new(),
@@ -617,7 +620,6 @@ impl Simulation {
         for (k, &src) in self.images.sources.iter().enumerate() {
             self.surface[n + k] = self.surface[src as usize];
         }
-        let lattice = lattice_sum(&self.kernel, self.scene.spacing);
         let eos = self.scene.eos;
         let air = eos.density(eos.p0);
         let p = &mut self.particles;
@@ -628,14 +630,15 @@ impl Simulation {
             &self.kernel,
             &self.kernel_density,
             &self.surface,
-            lattice,
+            self.lattice_sum,
             air,
             alpha,
             |i| kind[i] == Kind::Fluid,
             &mut p.rho[..n],
         );
-        for (pp, &r) in p.p[..n].iter_mut().zip(&p.rho[..n]) {
-            *pp = eos.pressure(r);
+        // Only fluid densities moved; the buffers keep their prescribed pressure.
+        for i in (0..n).filter(|&i| kind[i] == Kind::Fluid) {
+            p.p[i] = eos.pressure(p.rho[i]);
         }
         self.images.update(&mut self.particles, &eos, self.scene.gravity);
     }
