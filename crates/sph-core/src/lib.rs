@@ -88,7 +88,7 @@ pub use kernel::WendlandC2;
 pub use math::{Mat2, Real, Vec2};
 pub use mixing_length::MixingLength;
 pub use neighbours::{CellGrid, NeighbourList};
-pub use outflow::{momentum_depth, Outflow, StationField, Tailgate, TailgateState};
+pub use outflow::{momentum_depth, Outflow, StationField, Tailgate, TailgateRamp, TailgateState};
 pub use particles::{Kind, ParticleInit, Particles};
 pub use periodic::Periodic;
 pub use point_probes::{PointProbe, PointProbes, ProbeReading, ProbeRows, MIN_SUPPORT as PROBE_MIN_SUPPORT};

@@ -29,6 +29,15 @@
 //! holding its surface at yt holds a momentum flux that, once uniform, would
 //! stand above yt. On a frictionless bed the momentum flux is what carries
 //! over unchanged to where the laboratory reads yt.
+//!
+//! With a [`TailgateRamp`] the gate starts low and is raised to yt, as a
+//! laboratory sets a jump: the target (and the head until the controller
+//! engages) rises linearly from `from` yt at t = 0 to yt at `time`. A
+//! channel that fills from dry against the full head yt sends a bore
+//! upstream whose momentum carries it past the jump's place: on T1 the toe
+//! ran from the outflow to 0.11 m from the inflow by 40 s before it came
+//! back, and on a frictionless upper bed an A-jump has no restoring force,
+//! so that start decided much of the run (session-8 note).
 
 use crate::eos::LinearEos;
 use crate::math::{Real, Vec2};
@@ -71,6 +80,18 @@ pub struct Tailgate {
     pub filter_time: Real,
     /// Control the momentum depth instead of the surface depth.
     pub momentum: bool,
+    /// Raise the target from below yt at the start (None: yt from t = 0).
+    pub ramp: Option<TailgateRamp>,
+}
+
+/// The start of a raised tailgate: the target is `from` x yt at t = 0 and
+/// rises linearly to yt at t = `time`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TailgateRamp {
+    /// Starting fraction of the target depth (0 < from <= 1).
+    pub from: Real,
+    /// Time at which the target reaches yt [s].
+    pub time: Real,
 }
 
 /// The controller's state (part of a checkpoint).
@@ -96,22 +117,35 @@ impl Tailgate {
     /// surface depth there, which decides when the controller engages (the
     /// momentum depth of the first surge passing a station still filling
     /// read above yt, and the head then wound up to 1.26 yt on T1 by 14 s).
+    /// Until it engages, the head is the ramp's target (yt without a ramp).
     pub fn update(&self, state: &mut TailgateState, out: &mut Outflow, measured: Real, surface: Real, time: Real) {
         let dt = (time - state.last_time).max(0.0);
         state.last_time = time;
+        let target = self.target_at(time);
         let filtered = match state.filtered {
             None => {
-                if surface >= Self::ENGAGE * self.target {
+                if surface >= Self::ENGAGE * target {
                     state.filtered = Some(measured);
+                } else if self.ramp.is_some() {
+                    out.depth = target;
+                    out.velocity = self.discharge / target;
                 }
                 return;
             }
             Some(f) => f + (measured - f) * (dt / self.filter_time).min(1.0),
         };
         state.filtered = Some(filtered);
-        let head = out.depth + (self.target - filtered) * dt / self.response_time;
+        let head = out.depth + (target - filtered) * dt / self.response_time;
         out.depth = head.clamp(self.target / Self::RANGE, self.target * Self::RANGE);
         out.velocity = self.discharge / out.depth;
+    }
+
+    /// The depth the gate holds at `time` [s]: yt, or on the ramp below it.
+    pub fn target_at(&self, time: Real) -> Real {
+        match self.ramp {
+            Some(r) if time < r.time => self.target * (r.from + (1.0 - r.from) * (time / r.time).max(0.0)),
+            _ => self.target,
+        }
     }
 
     /// Depth of the water at the station [m] above `bed`: in each column of
@@ -259,7 +293,42 @@ mod tests {
             response_time: 5.0,
             filter_time: 1.0,
             momentum: false,
+            ramp: None,
         }
+    }
+
+    #[test]
+    fn a_ramped_gate_raises_the_head_to_yt_and_holds_the_ramp_once_engaged() {
+        let g = Tailgate {
+            ramp: Some(TailgateRamp { from: 0.8, time: 20.0 }),
+            ..gate()
+        };
+        assert!((g.target_at(0.0) - 0.128).abs() < 1e-12);
+        assert!((g.target_at(10.0) - 0.144).abs() < 1e-12);
+        assert_eq!(g.target_at(20.0), 0.16);
+        assert_eq!(g.target_at(500.0), 0.16);
+        let mut out = Outflow {
+            section_x: 1.97,
+            width: 0.03,
+            bed: 0.0,
+            depth: 0.128,
+            velocity: 0.5,
+            weir: true,
+            tailgate: Some(g),
+        };
+        let mut state = TailgateState::default();
+        // Filling (the station below the ramp's target): the head follows the ramp.
+        g.update(&mut state, &mut out, 0.05, 0.05, 5.0);
+        assert_eq!(state.filtered, None);
+        assert!((out.depth - 0.136).abs() < 1e-12 && (out.velocity - 0.064 / 0.136).abs() < 1e-12);
+        // The station passes the target (0.144) at 10 s: engaged; 1 s later
+        // the target is 0.1456 and the station still 0.145: the head rises
+        // by 0.0006 / 5, following the ramp's target, not yt.
+        g.update(&mut state, &mut out, 0.145, 0.145, 10.0);
+        assert_eq!(state.filtered, Some(0.145));
+        let head = out.depth;
+        g.update(&mut state, &mut out, 0.145, 0.145, 11.0);
+        assert!((out.depth - (head + 0.0006 / 5.0)).abs() < 1e-12, "{}", out.depth);
     }
 
     #[test]

@@ -388,6 +388,14 @@ pub enum SceneSection {
         /// (the surface).
         #[serde(default)]
         tailgate_measure: TailgateMeasure,
+        /// Raise the tailgate at the start: its target rises linearly from
+        /// `tailgate_ramp_from` x yt at t = 0 to yt at this time [s]
+        /// (0: yt from the start).
+        #[serde(default)]
+        tailgate_ramp: f64,
+        /// Starting fraction of yt of the ramp.
+        #[serde(default = "default_tailgate_ramp_from")]
+        tailgate_ramp_from: f64,
     },
 }
 
@@ -404,6 +412,10 @@ pub enum TailgateMeasure {
 
 fn default_tailgate_station() -> f64 {
     0.3
+}
+
+fn default_tailgate_ramp_from() -> f64 {
+    0.8
 }
 
 fn default_tailgate_response() -> f64 {
@@ -659,6 +671,8 @@ fn check_case(case: &Case, file: &str) -> Result<(), CaseError> {
         initial_jump_x,
         tailgate_station,
         tailgate_response,
+        tailgate_ramp,
+        tailgate_ramp_from,
         ..
     } = &case.scene
     {
@@ -707,6 +721,16 @@ fn check_case(case: &Case, file: &str) -> Result<(), CaseError> {
         }
         if !is_positive(*tailgate_response) {
             return invalid("scene.tailgate_response", *tailgate_response, "must be positive");
+        }
+        if !(*tailgate_ramp >= 0.0 && tailgate_ramp.is_finite()) {
+            return invalid("scene.tailgate_ramp", *tailgate_ramp, "must not be negative");
+        }
+        if !(*tailgate_ramp_from > 1.0 / sph_core::Tailgate::RANGE && *tailgate_ramp_from <= 1.0) {
+            return invalid(
+                "scene.tailgate_ramp_from",
+                *tailgate_ramp_from,
+                "must lie in (1/1.5, 1], the tailgate's range",
+            );
         }
         let froude = inflow_velocity / (case.fluid.gravity[1].abs() * inflow_depth).sqrt();
         let mach = inflow_velocity.max(tailwater_velocity.unwrap_or(0.0)) / case.fluid.c0;

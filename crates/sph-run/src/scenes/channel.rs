@@ -16,7 +16,7 @@
 //! regions are lattices with `round(depth / Sigma)` rows spaced to fill the
 //! depth exactly and columns spaced so every particle has the area Sigma^2.
 
-use sph_core::{Inflow, LinearEos, Outflow, ParticleInit, Scene, Slip, Tailgate, Vec2, Wall};
+use sph_core::{Inflow, LinearEos, Outflow, ParticleInit, Scene, Slip, Tailgate, TailgateRamp, Vec2, Wall};
 
 /// The channel as the analysis needs it (written to `run.json` and the frames).
 #[derive(Debug, Clone, Copy, serde::Serialize, PartialEq)]
@@ -82,10 +82,21 @@ pub struct ChannelSpec {
     pub initially_dry: bool,
     /// Outflow buffer holds the tailwater level like a tailgate.
     pub weir: bool,
-    /// Level control: station distance upstream of the outflow section [m],
-    /// integral time [s], and whether it holds the momentum depth (else the
-    /// surface depth).
-    pub tailgate: Option<(f64, f64, bool)>,
+    /// Level control of the outflow head (None: the head stays yt).
+    pub tailgate: Option<GateSpec>,
+}
+
+/// The tailgate of a channel.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GateSpec {
+    /// Station distance upstream of the outflow section [m].
+    pub station: f64,
+    /// Integral time [s].
+    pub response: f64,
+    /// Hold the momentum depth (else the surface depth).
+    pub momentum: bool,
+    /// Raise the gate from below yt at the start.
+    pub ramp: Option<TailgateRamp>,
 }
 
 /// Build the channel into `scene`.
@@ -99,22 +110,25 @@ pub fn build(scene: &mut Scene, spec: &ChannelSpec) -> ChannelGeometry {
         depth: spec.y1,
         velocity: spec.v1,
     };
+    let tailgate = spec.tailgate.map(|gate| Tailgate {
+        station_x: spec.length - 2.0 * h - gate.station,
+        half_width: 0.05,
+        target: spec.yt,
+        discharge: spec.vt * spec.yt,
+        response_time: gate.response,
+        filter_time: 1.0,
+        momentum: gate.momentum,
+        ramp: gate.ramp,
+    });
+    let head = tailgate.map_or(spec.yt, |g| g.target_at(0.0));
     let outflow = Outflow {
         section_x: spec.length - 2.0 * h,
         width: 2.0 * h,
         bed: 0.0,
-        depth: spec.yt,
-        velocity: spec.vt,
+        depth: head,
+        velocity: spec.vt * spec.yt / head,
         weir: spec.weir,
-        tailgate: spec.tailgate.map(|(station, response, momentum)| Tailgate {
-            station_x: spec.length - 2.0 * h - station,
-            half_width: 0.05,
-            target: spec.yt,
-            discharge: spec.vt * spec.yt,
-            response_time: response,
-            filter_time: 1.0,
-            momentum,
-        }),
+        tailgate,
     };
     let margin = inflow.width(dx, h) + 3.0 * h;
     let mut points = vec![Vec2::new(-margin, upper)];

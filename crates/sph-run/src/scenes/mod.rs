@@ -11,13 +11,13 @@ mod taylor_green;
 
 use serde::Serialize;
 use sph_core::{
-    DensityRelaxation, KEpsilon, LinearEos, MixingLength, PressureSmoothing, Scene, Slip, TimeStepControl, Turbulence,
-    Vec2, Wall,
+    DensityRelaxation, KEpsilon, LinearEos, MixingLength, PressureSmoothing, Scene, Slip, TailgateRamp,
+    TimeStepControl, Turbulence, Vec2, Wall,
 };
 
 use crate::case::{BedCondition, Case, SceneSection, TailgateMeasure, TurbulenceModel};
 
-pub use channel::{ChannelGeometry, ChannelSpec};
+pub use channel::{ChannelGeometry, ChannelSpec, GateSpec};
 
 pub use lattice::{fill_rectangle, hydrostatic_density};
 
@@ -124,6 +124,8 @@ pub fn build_scene(case: &Case) -> BuiltScene {
             tailgate_station,
             tailgate_response,
             tailgate_measure,
+            tailgate_ramp,
+            tailgate_ramp_from,
         } => {
             let step_x = step_x.filter(|_| *step_height > 0.0);
             let spec = ChannelSpec {
@@ -138,11 +140,15 @@ pub fn build_scene(case: &Case) -> BuiltScene {
                 initial_jump_x: initial_jump_x.or(step_x).unwrap_or(0.5 * length),
                 initially_dry: *initially_dry,
                 weir: *tailwater_weir,
-                tailgate: tailgate.then_some((
-                    *tailgate_station,
-                    *tailgate_response,
-                    *tailgate_measure == TailgateMeasure::Momentum,
-                )),
+                tailgate: tailgate.then_some(GateSpec {
+                    station: *tailgate_station,
+                    response: *tailgate_response,
+                    momentum: *tailgate_measure == TailgateMeasure::Momentum,
+                    ramp: (*tailgate_ramp > 0.0).then_some(TailgateRamp {
+                        from: *tailgate_ramp_from,
+                        time: *tailgate_ramp,
+                    }),
+                }),
                 slip: match bed {
                     BedCondition::NoSlip => Slip::NoSlip,
                     BedCondition::FreeSlip => Slip::FreeSlip,
