@@ -3,15 +3,19 @@
 //! A wall is a polyline with the fluid on its left-hand side. Each fluid
 //! particle within the image radius of a segment, and level with it (its
 //! projection falls on the segment), gets a mirror image across that
-//! segment. The solid is then filled with mass exactly once:
+//! segment. Every particle then sees the solid filled with mass exactly once:
 //! - at a convex corner (the edge of a step) the solid square next to the
-//!   edge lies behind both faces, and both faces' images fill it; each of
-//!   them carries half its source's mass there (weight 1/c, c the number of
-//!   faces whose images reach the point). Every particle beside either face
-//!   keeps its own mirror, so both faces stay impermeable up to the edge.
+//!   edge lies behind both faces, and both faces' images fill it; each real
+//!   particle sees the images of one face only, the face it stands further
+//!   in front of ([`crate::images::Sight`]): the fluid below the edge sees
+//!   its own mirror in the step face, the stream above it its own mirror in
+//!   the upper bed, so both faces stay impermeable up to the edge and
+//!   neither side feels the other's motion through the solid.
 //!   (Splitting the square along the bisector instead, each point to the
 //!   nearer face, left the particles beside the face near the edge without
-//!   their own mirror; still water over a step then started to move.)
+//!   their own mirror; still water over a step then started to move. Both
+//!   faces' images at half mass, seen by all, put the stream's mirror
+//!   beside the still fluid under the edge.)
 //! - at a concave corner (the foot of a step, the corners of a tank) the
 //!   wedge opposite the corner is level with neither face, and is filled by
 //!   point reflections of the fluid through the corner (the composition of
@@ -20,7 +24,7 @@
 //! Corners are assumed to be right angles or flatter; sharper concave
 //! corners would need more images.
 
-use crate::images::{ImageMap, ImageSet};
+use crate::images::{HalfPlane, ImageMap, ImageSet, Sight};
 use crate::math::{cross, Mat2, Real, Vec2};
 
 /// Boundary condition of a wall for the velocity of its ghosts.
@@ -62,6 +66,14 @@ impl Segment {
         let tc = t.clamp(0.0, self.len);
         let foot = self.start + self.dir * tc;
         (t, (x - foot).norm())
+    }
+
+    /// The segment's line, the fluid in front.
+    fn line(&self) -> HalfPlane {
+        HalfPlane {
+            point: self.start,
+            normal: self.normal,
+        }
     }
 }
 
@@ -246,7 +258,7 @@ impl GhostWalls {
     /// Append to `images` the ghosts of one candidate particle at `x`, whose
     /// own map from its real source is `base` (identity for a real particle).
     pub fn add_ghosts(&self, source: u32, base: &ImageMap, x: Vec2, radius: Real, images: &mut ImageSet) {
-        for s in &self.segments {
+        for (k, s) in self.segments.iter().enumerate() {
             let side = s.normal.dot(&(x - s.start));
             let t = s.dir.dot(&(x - s.start));
             if !(0.0..radius).contains(&side) || !(0.0..=s.len).contains(&t) {
@@ -255,8 +267,14 @@ impl GhostWalls {
             let mut mirror = ImageMap::mirror(s.start, s.normal, s.no_slip);
             let ghost = mirror.apply(x);
             // Where two faces of a convex edge both fill the solid next to
-            // it, each of their images carries half the mass.
-            mirror.weight = 1.0 / self.coverage(ghost, radius).max(1) as Real;
+            // it, a particle sees the images of one of them.
+            if let Some(r) = self.rival(k, ghost, radius) {
+                mirror.sight = Some(Sight {
+                    own: s.line(),
+                    rival: self.segments[r].line(),
+                    wins_ties: k < r,
+                });
+            }
             images.push(source, mirror.after(base));
         }
         for c in &self.corners {
@@ -272,18 +290,15 @@ impl GhostWalls {
         }
     }
 
-    /// Number of segments whose mirror images fill the solid point `q`:
-    /// `q` lies behind the segment, within `radius` of it, and level with it
-    /// (its projection falls on the segment).
-    fn coverage(&self, q: Vec2, radius: Real) -> usize {
-        self.segments
-            .iter()
-            .filter(|s| {
-                let side = s.normal.dot(&(q - s.start));
-                let t = s.dir.dot(&(q - s.start));
-                side < 0.0 && -side < radius && (0.0..=s.len).contains(&t)
-            })
-            .count()
+    /// Another segment than `own` (an index) whose mirror images also fill the solid
+    /// point `q`: `q` lies behind it, within `radius` of it, and level with
+    /// it (its projection falls on the segment).
+    fn rival(&self, own: usize, q: Vec2, radius: Real) -> Option<usize> {
+        self.segments.iter().enumerate().position(|(k, s)| {
+            let side = s.normal.dot(&(q - s.start));
+            let t = s.dir.dot(&(q - s.start));
+            k != own && side < 0.0 && -side < radius && (0.0..=s.len).contains(&t)
+        })
     }
 }
 
@@ -295,7 +310,7 @@ pub fn identity_map() -> ImageMap {
         velocity: Mat2::identity(),
         viscous: Mat2::identity(),
         hydrostatic: false,
-        weight: 1.0,
+        sight: None,
     }
 }
 
@@ -317,20 +332,21 @@ mod tests {
     }
 
     /// Fluid on a lattice around the step; its ghosts must fill the solid
-    /// near the walls exactly once: the image weights at every solid lattice
-    /// site within range add up to one, and no image lands in the fluid.
+    /// near the walls exactly once as every fluid particle sees them: the
+    /// ghosts a particle sees cover each solid lattice site within its
+    /// reach once, and no ghost lands in the fluid.
     #[test]
-    fn step_ghosts_tile_the_solid_once() {
+    fn step_ghosts_tile_the_solid_once_for_every_viewer() {
         let dx = 0.01;
         let s = 0.04;
         let walls = step(s);
         let radius = 0.03;
+        let in_fluid = |x: Vec2| if x.x < 1.0 { x.y > s } else { x.y > 0.0 };
         let mut fluid = Vec::new();
         for i in -40..40 {
             for j in -20..20 {
                 let x = Vec2::new(1.0 + (i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx);
-                let in_fluid = if x.x < 1.0 { x.y > s } else { x.y > 0.0 };
-                if in_fluid {
+                if in_fluid(x) {
                     fluid.push(x);
                 }
             }
@@ -339,36 +355,54 @@ mod tests {
         for (k, &x) in fluid.iter().enumerate() {
             walls.add_ghosts(k as u32, &identity_map(), x, radius, &mut images);
         }
-        let ghosts: Vec<(Vec2, Real)> = images
+        let ghosts: Vec<(Vec2, ImageMap)> = images
             .sources
             .iter()
             .zip(&images.maps)
-            .map(|(&s, m)| (m.apply(fluid[s as usize]), m.weight))
+            .map(|(&s, m)| (m.apply(fluid[s as usize]), *m))
             .collect();
-        let key = |x: Vec2| ((x.x / dx).floor() as i64, (x.y / dx).floor() as i64);
-        let mut counts = std::collections::HashMap::new();
-        for &(g, w) in &ghosts {
-            *counts.entry(key(g)).or_insert(0.0) += w;
-            let in_fluid = if g.x < 1.0 { g.y > s } else { g.y > 0.0 };
-            assert!(!in_fluid, "ghost {g:?} inside the fluid");
+        for (g, _) in &ghosts {
+            assert!(!in_fluid(*g), "ghost {g:?} inside the fluid");
         }
-        assert!(
-            counts.values().all(|&c| (c - 1.0f64).abs() < 1e-12),
-            "a solid site is covered more or less than once"
-        );
-        // Both faces fill the square next to the convex edge, at half weight.
-        assert!(ghosts.iter().filter(|(_, w)| *w == 0.5).count() > 10);
-        // Every solid site within the radius of the wall is covered.
-        for i in -30..30 {
-            for j in -10..10 {
-                let x = Vec2::new(1.0 + (i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx);
-                let in_fluid = if x.x < 1.0 { x.y > s } else { x.y > 0.0 };
-                let d = walls.signed_distance(x).unwrap();
-                if !in_fluid && -d < radius - 1e-9 {
-                    assert_eq!(counts.get(&key(x)), Some(&1.0), "solid site {x:?} uncovered");
+        // Both faces fill the 3 x 3 square next to the convex edge.
+        assert_eq!(ghosts.iter().filter(|(_, m)| m.sight.is_some()).count(), 18);
+        let key = |x: Vec2| ((x.x / dx).floor() as i64, (x.y / dx).floor() as i64);
+        let mut viewers = 0;
+        for &v in fluid.iter().filter(|v| (*v - Vec2::new(1.0, s)).norm() < 0.06) {
+            viewers += 1;
+            let mut counts = std::collections::HashMap::new();
+            for (g, m) in &ghosts {
+                if (*g - v).norm() < radius && m.sight.is_none_or(|s| s.seen_from(v)) {
+                    *counts.entry(key(*g)).or_insert(0) += 1;
                 }
             }
+            // Every solid site within the viewer's reach (and the wall's) is
+            // covered once.
+            for i in -10..10 {
+                for j in -10..10 {
+                    let x = Vec2::new(1.0 + (i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx);
+                    let d = walls.signed_distance(x).unwrap();
+                    if !in_fluid(x) && -d < radius - 1e-9 && (x - v).norm() < radius - 1e-9 {
+                        assert_eq!(counts.get(&key(x)), Some(&1), "site {x:?} seen from {v:?}");
+                    }
+                }
+            }
+            assert!(counts.values().all(|&c| c == 1), "a site seen twice from {v:?}");
         }
+        assert!(viewers > 30);
+        // The still fluid under the edge sees the step face's mirror of
+        // itself, the stream over the upper bed its mirror in the bed.
+        let seen = |v: Vec2| {
+            ghosts
+                .iter()
+                .filter(|(g, m)| (*g - v).norm() < radius && m.sight.is_some_and(|s| s.seen_from(v)))
+                .map(|(_, m)| m.sight.unwrap().own.normal)
+                .collect::<Vec<_>>()
+        };
+        let below = seen(Vec2::new(1.005, 0.025));
+        assert!(!below.is_empty() && below.iter().all(|n| n.x > 0.99));
+        let above = seen(Vec2::new(0.985, 0.045));
+        assert!(!above.is_empty() && above.iter().all(|n| n.y > 0.99));
     }
 
     /// A particle that a step carried just behind both faces of the step's

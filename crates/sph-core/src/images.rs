@@ -10,8 +10,7 @@
 //! clamped at the background pressure p0: without it a particle under
 //! tension at the tip of a dam-break front was pulled through the bed.
 //!
-//! An image carries its source's volume m/rho (times its weight, see
-//! [`crate::ghost_walls`]), not its mass: a ghost deep below a step that
+//! An image carries its source's volume m/rho, not its mass: a ghost deep below a step that
 //! mirrors a particle near the surface is denser than its source, and
 //! giving it the source's mass left still water beside the foot of a step
 //! with a spurious horizontal push.
@@ -44,9 +43,57 @@ pub struct ImageMap {
     pub viscous: Mat2,
     /// Whether the image pressure gets the hydrostatic correction (walls).
     pub hydrostatic: bool,
-    /// Share of the source's mass the image carries [-] (1, or 1/2 where
-    /// two faces of a wall both fill the same solid region).
-    pub weight: Real,
+    /// Which real particles see the image (None: all within reach); see
+    /// [`Sight`].
+    pub sight: Option<Sight>,
+}
+
+/// The side of a line: `normal . (x - point)` > 0 is in front.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HalfPlane {
+    /// A point of the line [m].
+    pub point: Vec2,
+    /// Unit normal, pointing to the front.
+    pub normal: Vec2,
+}
+
+impl HalfPlane {
+    /// Signed distance of `x` in front of the line [m].
+    #[inline]
+    pub fn side(&self, x: Vec2) -> Real {
+        self.normal.dot(&(x - self.point))
+    }
+}
+
+/// Who sees a wall image in the solid next to a convex edge, where the
+/// mirror images of both faces land: the image of face `own` is seen by a
+/// real particle only if the particle stands further in front of `own` than
+/// in front of `rival`, the other face. Every particle thus sees the solid
+/// square filled once, by the mirror of one face: the fluid below the edge
+/// its own mirror in the step face, the stream above it its own mirror in
+/// the upper bed. (With both sets at half weight seen by all, the fluid in
+/// the corner under the edge saw half of the face as the mirror of the
+/// stream, moving at the stream's speed: a steady spurious compression that
+/// left the corner half empty and its particles at 10 times the
+/// hydrostatic pressure on every paper run.)
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sight {
+    /// The face whose mirror image this is.
+    pub own: HalfPlane,
+    /// The other face that fills the same solid point.
+    pub rival: HalfPlane,
+    /// Whether `own` takes a particle standing equally far in front of both
+    /// (on the bisector; exactly one of the two faces does).
+    pub wins_ties: bool,
+}
+
+impl Sight {
+    /// Whether a real particle at `x` sees the image.
+    #[inline]
+    pub fn seen_from(&self, x: Vec2) -> bool {
+        let (own, rival) = (self.own.side(x), self.rival.side(x));
+        own > rival || (own == rival && self.wins_ties)
+    }
 }
 
 impl ImageMap {
@@ -58,7 +105,7 @@ impl ImageMap {
             velocity: Mat2::identity(),
             viscous: Mat2::identity(),
             hydrostatic: false,
-            weight: 1.0,
+            sight: None,
         }
     }
 
@@ -72,7 +119,7 @@ impl ImageMap {
             velocity: reflect,
             viscous: if no_slip { -Mat2::identity() } else { reflect },
             hydrostatic: true,
-            weight: 1.0,
+            sight: None,
         }
     }
 
@@ -84,7 +131,7 @@ impl ImageMap {
             velocity: self.velocity * first.velocity,
             viscous: self.viscous * first.viscous,
             hydrostatic: self.hydrostatic || first.hydrostatic,
-            weight: self.weight * first.weight,
+            sight: self.sight.or(first.sight),
         }
     }
 
@@ -165,7 +212,7 @@ impl ImageSet {
                 // The image keeps its source's volume (a mirror preserves
                 // area): where its pressure, and so its density, differ from
                 // the source's, so does its mass.
-                *m = real_mass[s] / real_rho[s] * *rho * map.weight;
+                *m = real_mass[s] / real_rho[s] * *rho;
                 *id = real_id[s];
             });
     }

@@ -81,7 +81,7 @@ pub use density_relaxation::DensityRelaxation;
 pub use eos::LinearEos;
 pub use error::SphError;
 pub use ghost_walls::{GhostWalls, Slip, Wall};
-pub use images::{ImageMap, ImageSet};
+pub use images::{HalfPlane, ImageMap, ImageSet, Sight};
 pub use inflow::Inflow;
 pub use k_epsilon::KEpsilon;
 pub use kernel::WendlandC2;

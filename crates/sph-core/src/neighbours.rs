@@ -210,6 +210,20 @@ impl NeighbourList {
     /// Rebuild the lists of particles `0..n` against all of `pos`, radius
     /// `radius` [m], using `grid` built over `pos` with cells >= radius.
     pub fn build(&mut self, grid: &CellGrid, pos: &[Vec2], n: usize, radius: Real, hint: usize) {
+        self.build_filtered(grid, pos, n, radius, hint, |_, _| true);
+    }
+
+    /// [`Self::build`], keeping only the pairs (i, j) for which `keep(i, j)`
+    /// holds (the images a particle does not see; see `ImageMap::sight`).
+    pub fn build_filtered(
+        &mut self,
+        grid: &CellGrid,
+        pos: &[Vec2],
+        n: usize,
+        radius: Real,
+        hint: usize,
+        keep: impl Fn(usize, usize) -> bool + Sync,
+    ) {
         debug_assert!(grid.cell() >= radius);
         let r_sq = radius * radius;
         if self.stride == 0 {
@@ -237,7 +251,7 @@ impl NeighbourList {
                     let mut over = 0usize;
                     grid.for_each_near(xi, |j| {
                         let d = xi - pos[j as usize];
-                        if j as usize != i && d.norm_squared() < r_sq {
+                        if j as usize != i && d.norm_squared() < r_sq && keep(i, j as usize) {
                             if c < stride {
                                 slots[c] = j;
                                 c += 1;

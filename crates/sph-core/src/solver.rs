@@ -914,8 +914,9 @@ impl Simulation {
             return Err(escaped(self));
         }
         let hint = (std::f64::consts::PI * (self.list_radius / self.scene.spacing).powi(2) * 1.6) as usize;
-        self.nl
-            .build(&self.grid, &self.particles.pos, n, self.list_radius, hint);
+        let (pos, maps) = (&self.particles.pos, &self.images.maps);
+        let sees = |i: usize, j: usize| j < n || maps[j - n].sight.is_none_or(|s| s.seen_from(pos[i]));
+        self.nl.build_filtered(&self.grid, pos, n, self.list_radius, hint, sees);
         Ok(())
     }
 

@@ -9,11 +9,13 @@
 //!
 //! Known limitation, pinned here: the first particle row over the upper
 //! bed slowly starts to slide towards the edge (an exponentially growing
-//! mode from about 0.4 s); the largest speed over 0.5-2 s reaches 6.4 % of
-//! sqrt(g H). With the earlier rule that split the solid square next to
-//! the edge along the bisector it was about 15 %; a flat tank of the same
-//! depths stays below 0.02 %. The 10 % bound below guards the improvement;
-//! the sliding mode itself is an open issue.
+//! mode from about 0.4 s); the largest speed over 0.5-2 s reaches 4.8 % of
+//! sqrt(g H) (each particle sees one face's mirror in the solid square next
+//! to the edge, `sph_core::Sight`); with both faces' mirrors at half mass
+//! seen by all it was 6.4 %, with the square split along the bisector
+//! about 15 %; a flat tank of the same depths stays below 0.02 %. The 6 %
+//! bound below guards the improvement; the sliding mode itself is an open
+//! issue.
 
 use sph_core::{LinearEos, ParticleInit, Scene, Simulation, Slip, Vec2, Wall};
 
@@ -78,7 +80,7 @@ fn corner_ghosts_balance_still_water_at_start() {
 }
 
 /// 2 s of still water over the step: the largest speed after 0.5 s stays
-/// below 10 % of sqrt(g H) (see the module note), no particle crosses a wall,
+/// below 6 % of sqrt(g H) (see the module note), no particle crosses a wall,
 /// and the pressure beside both corners is hydrostatic within 5 % of rho0 g H.
 #[test]
 fn water_over_the_step_stays_nearly_still() {
@@ -92,7 +94,7 @@ fn water_over_the_step_stays_nearly_still() {
         }
     }
     assert!(
-        worst < 0.10 * scale,
+        worst < 0.06 * scale,
         "max speed {worst} m/s = {:.2} % of sqrt(gH)",
         100.0 * worst / scale
     );
@@ -116,4 +118,44 @@ fn water_over_the_step_stays_nearly_still() {
         }
     }
     assert!(near_corners > 10);
+}
+
+/// The step's solid separates the stream over the upper bed from the still
+/// water at the foot: a particle at the foot, out of reach of every real
+/// particle of the stream, must not feel the stream through the ghosts
+/// that fill the solid square under the edge. With both faces' mirrors
+/// seen by all, it saw the stream's mirror in the upper bed there, moving
+/// with the stream: on the paper runs the corner under the edge was then
+/// half empty (0.4 particles per spacing^2) and at 3-4 times the
+/// hydrostatic pressure, pushing the jumps upstream.
+#[test]
+fn a_stream_over_the_edge_does_not_reach_the_foot_through_the_solid() {
+    let advance = |stream: f64| {
+        let mut scene = step_tank();
+        for p in scene.particles.iter_mut() {
+            if p.pos.x < STEP_X {
+                p.vel = Vec2::new(stream, 0.0);
+            }
+        }
+        let mut sim = Simulation::new(scene).unwrap();
+        sim.step(1e-6).unwrap();
+        let p = sim.particles();
+        let mut foot: Vec<(u32, f64, Vec2)> = (0..p.n_real)
+            .filter(|&i| p.pos[i].x > STEP_X && p.pos[i].x < STEP_X + 2.0 * DX && p.pos[i].y < DX)
+            .map(|i| (p.id[i], p.rho[i], p.vel[i]))
+            .collect();
+        foot.sort_by_key(|f| f.0);
+        foot
+    };
+    let (still, streaming) = (advance(0.0), advance(1.0));
+    assert_eq!(still.len(), 2);
+    for (a, b) in still.iter().zip(&streaming) {
+        assert_eq!(a.0, b.0);
+        // Over one step of 1e-6 s the stream changes the foot particle's
+        // density by 0.022 kg/m^3 when it sees the stream's mirror (a rate
+        // of 2.2e4 kg/m^3/s), by 5e-7 without (second order: its still
+        // neighbours higher up do feel the stream).
+        assert!((a.1 - b.1).abs() < 1e-5, "drho {} kg/m^3", b.1 - a.1);
+        assert!((a.2 - b.2).norm() < 1e-6, "dv {:?} m/s", b.2 - a.2);
+    }
 }
