@@ -117,14 +117,18 @@ impl Tailgate {
     /// surface depth there, which decides when the controller engages (the
     /// momentum depth of the first surge passing a station still filling
     /// read above yt, and the head then wound up to 1.26 yt on T1 by 14 s).
-    /// Until it engages, the head is the ramp's target (yt without a ramp).
+    /// Until it engages, the head is the ramp's target (yt without a ramp);
+    /// it engages only once the ramp is over: engaged on the ramp, it met a
+    /// station still filling below the low early target, integrated that
+    /// error and wound the head up to 1.17 yt by 28 s (T1), and the
+    /// tailwater that followed pushed the jump to the inflow.
     pub fn update(&self, state: &mut TailgateState, out: &mut Outflow, measured: Real, surface: Real, time: Real) {
         let dt = (time - state.last_time).max(0.0);
         state.last_time = time;
         let target = self.target_at(time);
         let filtered = match state.filtered {
             None => {
-                if surface >= Self::ENGAGE * target {
+                if surface >= Self::ENGAGE * target && self.ramp.is_none_or(|r| time >= r.time) {
                     state.filtered = Some(measured);
                 } else if self.ramp.is_some() {
                     out.depth = target;
@@ -298,7 +302,7 @@ mod tests {
     }
 
     #[test]
-    fn a_ramped_gate_raises_the_head_to_yt_and_holds_the_ramp_once_engaged() {
+    fn a_ramped_gate_raises_the_head_to_yt_and_engages_after_the_ramp() {
         let g = Tailgate {
             ramp: Some(TailgateRamp { from: 0.8, time: 20.0 }),
             ..gate()
@@ -321,14 +325,19 @@ mod tests {
         g.update(&mut state, &mut out, 0.05, 0.05, 5.0);
         assert_eq!(state.filtered, None);
         assert!((out.depth - 0.136).abs() < 1e-12 && (out.velocity - 0.064 / 0.136).abs() < 1e-12);
-        // The station passes the target (0.144) at 10 s: engaged; 1 s later
-        // the target is 0.1456 and the station still 0.145: the head rises
-        // by 0.0006 / 5, following the ramp's target, not yt.
+        // The station at the ramp's target (0.144) at 10 s: still on the
+        // ramp, so the controller waits.
         g.update(&mut state, &mut out, 0.145, 0.145, 10.0);
-        assert_eq!(state.filtered, Some(0.145));
-        let head = out.depth;
-        g.update(&mut state, &mut out, 0.145, 0.145, 11.0);
-        assert!((out.depth - (head + 0.0006 / 5.0)).abs() < 1e-12, "{}", out.depth);
+        assert_eq!(state.filtered, None);
+        assert!((out.depth - 0.144).abs() < 1e-12);
+        // After the ramp the head is yt; the station reaches yt at 21 s:
+        // engaged; 1 s later it reads 5 mm deep: the head falls by 0.005 / 5.
+        g.update(&mut state, &mut out, 0.15, 0.15, 20.5);
+        assert_eq!((state.filtered, out.depth), (None, 0.16));
+        g.update(&mut state, &mut out, 0.16, 0.16, 21.0);
+        assert_eq!(state.filtered, Some(0.16));
+        g.update(&mut state, &mut out, 0.165, 0.165, 22.0);
+        assert!((out.depth - (0.16 - 0.005 / 5.0)).abs() < 1e-12, "{}", out.depth);
     }
 
     #[test]
