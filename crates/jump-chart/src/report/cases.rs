@@ -45,6 +45,14 @@ impl RunJson {
         }
     }
 
+    /// `git_revision`: the solver's commit (first 7 characters), or "n/a".
+    pub fn revision(&self) -> String {
+        self.value
+            .get("git_revision")
+            .and_then(Value::as_str)
+            .map_or_else(|| "n/a".to_string(), |r| r.chars().take(7).collect())
+    }
+
     /// The recorded geometry, if any.
     pub fn geometry(&self) -> Result<Option<Geometry>> {
         self.value

@@ -191,7 +191,10 @@ fn regime_table(out: &mut String) {
 }
 
 fn runs_table(out: &mut String, cases: &[CaseData]) {
-    let _ = writeln!(out, "Runs (from each `run.json`):\n");
+    let _ = writeln!(
+        out,
+        "Runs (from each `run.json`; `solver` is the commit that ran it: runs of different commits are different solvers):\n"
+    );
     header(
         out,
         &[
@@ -201,6 +204,7 @@ fn runs_table(out: &mut String, cases: &[CaseData]) {
             "wall time [s]",
             "simulated time [s]",
             "finished",
+            "solver",
             "folder",
         ],
     );
@@ -210,8 +214,8 @@ fn runs_table(out: &mut String, cases: &[CaseData]) {
         };
         let folder = c.dir.as_ref().map_or_else(String::new, |d| d.display().to_string());
         match &c.run {
-            None if !c.was_run() => table_row(out, &[name, NOT_RUN, "", "", "", "", ""]),
-            None => table_row(out, &[name, "no run.json", "", "", "", "", &folder]),
+            None if !c.was_run() => table_row(out, &[name, NOT_RUN, "", "", "", "", "", ""]),
+            None => table_row(out, &[name, "no run.json", "", "", "", "", "", &folder]),
             Some(r) => {
                 let num = |k: &str, f: fn(f64) -> String| r.number(k).map_or_else(|| "n/a".to_string(), f);
                 table_row(
@@ -223,6 +227,7 @@ fn runs_table(out: &mut String, cases: &[CaseData]) {
                         &num("wall_s", |v| format!("{v:.1}")),
                         &num("sim_time", sig3),
                         &r.finished(),
+                        &r.revision(),
                         &folder,
                     ],
                 );
