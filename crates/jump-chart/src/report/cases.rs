@@ -45,12 +45,18 @@ impl RunJson {
         }
     }
 
-    /// `git_revision`: the solver's commit (first 7 characters), or "n/a".
+    /// `git_revision`: the solver's commit (first 7 characters, and
+    /// "-dirty" for a build of uncommitted sources), or "n/a".
     pub fn revision(&self) -> String {
-        self.value
-            .get("git_revision")
-            .and_then(Value::as_str)
-            .map_or_else(|| "n/a".to_string(), |r| r.chars().take(7).collect())
+        let Some(r) = self.value.get("git_revision").and_then(Value::as_str) else {
+            return "n/a".to_string();
+        };
+        let short: String = r.chars().take(7).collect();
+        if r.ends_with("-dirty") {
+            format!("{short}-dirty")
+        } else {
+            short
+        }
     }
 
     /// The recorded geometry, if any.
@@ -120,4 +126,20 @@ pub fn load_case(runs: &Path, case: &str) -> Result<CaseData> {
         stats: file("stats.parquet").map(|p| read_stats(&p)).transpose()?,
         dir,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn revision_is_short_and_keeps_the_dirty_mark() {
+        let run = |v: &str| RunJson {
+            path: PathBuf::from("run.json"),
+            value: serde_json::from_str(v).unwrap(),
+        };
+        assert_eq!(run(r#"{"git_revision":"c3ba0417b1a2"}"#).revision(), "c3ba041");
+        assert_eq!(run(r#"{"git_revision":"c3ba0417b1a2-dirty"}"#).revision(), "c3ba041-dirty");
+        assert_eq!(run("{}").revision(), "n/a");
+    }
 }
