@@ -139,7 +139,10 @@ mod tests {
             value: serde_json::from_str(v).unwrap(),
         };
         assert_eq!(run(r#"{"git_revision":"c3ba0417b1a2"}"#).revision(), "c3ba041");
-        assert_eq!(run(r#"{"git_revision":"c3ba0417b1a2-dirty"}"#).revision(), "c3ba041-dirty");
+        assert_eq!(
+            run(r#"{"git_revision":"c3ba0417b1a2-dirty"}"#).revision(),
+            "c3ba041-dirty"
+        );
         assert_eq!(run("{}").revision(), "n/a");
     }
 }
