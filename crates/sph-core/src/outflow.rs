@@ -288,6 +288,19 @@ mod tests {
         assert!(!weir.has_left(Vec2::new(1.98, 0.16)));
     }
 
+    /// The outflow buffer of the gate tests under `gate`, at head `depth`.
+    fn gated_buffer(gate: Tailgate, depth: Real, velocity: Real) -> Outflow {
+        Outflow {
+            section_x: 1.97,
+            width: 0.03,
+            bed: 0.0,
+            depth,
+            velocity,
+            weir: true,
+            tailgate: Some(gate),
+        }
+    }
+
     fn gate() -> Tailgate {
         Tailgate {
             station_x: 1.67,
@@ -311,15 +324,7 @@ mod tests {
         assert!((g.target_at(10.0) - 0.144).abs() < 1e-12);
         assert_eq!(g.target_at(20.0), 0.16);
         assert_eq!(g.target_at(500.0), 0.16);
-        let mut out = Outflow {
-            section_x: 1.97,
-            width: 0.03,
-            bed: 0.0,
-            depth: 0.128,
-            velocity: 0.5,
-            weir: true,
-            tailgate: Some(g),
-        };
+        let mut out = gated_buffer(g, 0.128, 0.5);
         let mut state = TailgateState::default();
         // Filling (the station below the ramp's target): the head follows the ramp.
         g.update(&mut state, &mut out, 0.05, 0.05, 5.0);
@@ -424,15 +429,7 @@ mod tests {
     #[test]
     fn head_falls_when_the_station_is_too_deep_and_waits_for_water() {
         let g = gate();
-        let mut out = Outflow {
-            section_x: 1.97,
-            width: 0.03,
-            bed: 0.0,
-            depth: 0.16,
-            velocity: 0.4,
-            weir: true,
-            tailgate: Some(g),
-        };
+        let mut out = gated_buffer(g, 0.16, 0.4);
         let mut state = TailgateState::default();
         // A dry station: nothing moves.
         g.update(&mut state, &mut out, 0.05, 0.05, 1.0);
