@@ -383,7 +383,9 @@ pub enum SceneSection {
         /// the smooth-bed gradually varied flow has `step_x` upstream of the
         /// drop (`channel_metrics::friction_depth` integrated backwards), at
         /// the same discharge. Needs the wall-function bed.
-        #[serde(default)]
+        /// (Written only when on, so that the checkpoint digest of a case
+        /// that does not use it is that of the solver before the key came.)
+        #[serde(default, skip_serializing_if = "std::ops::Not::not")]
         inflow_at_drop: bool,
         /// Level control: the buffer head is adjusted until the depth at a
         /// station `tailgate_station` upstream of the outflow section is yt.
@@ -866,6 +868,21 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("particles.spacing"), "{e}");
+    }
+
+    #[test]
+    fn a_switch_left_off_is_not_in_the_checkpointed_case_text() {
+        // The checkpoint digest is that of the serialised case: a key added
+        // later and left off must not change it (T1-dx005's 27 s checkpoint).
+        let t5 = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../cases/T5.toml")).unwrap();
+        let off = toml::to_string(&parse_case(&t5, "T5.toml", "T5", &[]).unwrap()).unwrap();
+        assert!(!off.contains("inflow_at_drop"), "{off}");
+        let on = [
+            "scene.inflow_at_drop=true".to_string(),
+            "scene.bed=\"wall_function\"".to_string(),
+        ];
+        let on = toml::to_string(&parse_case(&t5, "T5.toml", "T5", &on).unwrap()).unwrap();
+        assert!(on.contains("inflow_at_drop = true"), "{on}");
     }
 
     #[test]
