@@ -14,7 +14,9 @@
 //!   last 90 % of the run against -16 pi^2 nu / L^2.
 //! - dam_break: `front 0.8<=T<=2.5`: mean of |Z - Z_MM| / Z_MM at the Martin
 //!   & Moyce points with T <= 2.6 (Z interpolated between frames), and
-//!   `front bias` (signed mean, reported, not a target).
+//!   `front bias` (signed mean, reported, not a target); `front release
+//!   lag [T]`: the delay of the experiment's release that fits the run best
+//!   (T units, not an error) and `front after lag`: the mean error left.
 
 use std::path::Path;
 
@@ -195,20 +197,48 @@ fn dam_break(frames: &[Frame], dx: f64, g: f64, a: f64, data_dir: &Path) -> Resu
         .iter()
         .map(|f| (f.t * scale, front_position(f, dx) / a))
         .collect();
+    let points: Vec<(f64, f64)> = reference
+        .iter()
+        .copied()
+        .filter(|(t, _)| (0.8..=2.6).contains(t))
+        .collect();
+    let Some((abs, signed)) = front_errors(&series, &points, 0.0) else {
+        bail!("dam break: the run does not cover 0.8 <= T <= 2.5");
+    };
+    let (lag, after_lag) = release_lag(&series, &points);
+    Ok(vec![
+        score("front 0.8<=T<=2.5", abs),
+        score("front bias", signed),
+        score("front release lag [T]", lag),
+        score("front after lag", after_lag),
+    ])
+}
+
+/// Mean |Z - Z_ref| / Z_ref and its signed mean over the reference points,
+/// the run's front taken at T - `lag`; None if no point is covered.
+fn front_errors(series: &[(f64, f64)], points: &[(f64, f64)], lag: f64) -> Option<(f64, f64)> {
     let (mut abs_sum, mut signed_sum, mut n) = (0.0, 0.0, 0);
-    for &(t_ref, z_ref) in reference.iter().filter(|(t, _)| (0.8..=2.6).contains(t)) {
-        let Some(z) = interpolate(&series, t_ref) else { continue };
+    for &(t_ref, z_ref) in points {
+        let Some(z) = interpolate(series, t_ref - lag) else {
+            continue;
+        };
         abs_sum += ((z - z_ref) / z_ref).abs();
         signed_sum += (z - z_ref) / z_ref;
         n += 1;
     }
-    if n == 0 {
-        bail!("dam break: the run does not cover 0.8 <= T <= 2.5");
-    }
-    Ok(vec![
-        score("front 0.8<=T<=2.5", abs_sum / n as f64),
-        score("front bias", signed_sum / n as f64),
-    ])
+    (n > 0).then(|| (abs_sum / n as f64, signed_sum / n as f64))
+}
+
+/// The delay of the experiment's release, in T: the lag in [0, 0.5] (steps
+/// of 0.005) that brings the run's front nearest the reference points, with
+/// the mean error that is left. The real column's gate takes a finite time
+/// to clear it, the model's column starts at once.
+fn release_lag(series: &[(f64, f64)], points: &[(f64, f64)]) -> (f64, f64) {
+    (0..=100)
+        .map(|k| 0.005 * k as f64)
+        .filter_map(|lag| front_errors(series, points, lag).map(|(abs, _)| (lag, abs)))
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .unwrap_or((f64::NAN, f64::NAN))
 }
 
 fn interpolate(series: &[(f64, f64)], t: f64) -> Option<f64> {
@@ -279,6 +309,23 @@ mod tests {
         let pts: Vec<(f64, f64)> = (0..10).map(|i| (i as f64, 3.0 - 2.0 * i as f64)).collect();
         let (a, b) = line_fit(&pts);
         assert!((a - 3.0).abs() < 1e-12 && (b + 2.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn release_lag_recovers_a_delayed_reference() {
+        // A front Z = 1 + T^2 / 2 against a reference released 0.2 later.
+        let series: Vec<(f64, f64)> = (0..400)
+            .map(|k| 0.01 * k as f64)
+            .map(|t| (t, 1.0 + 0.5 * t * t))
+            .collect();
+        let points: Vec<(f64, f64)> = [0.9, 1.3, 2.0, 2.5]
+            .iter()
+            .map(|&t: &f64| (t, 1.0 + 0.5 * (t - 0.2) * (t - 0.2)))
+            .collect();
+        let (abs, signed) = front_errors(&series, &points, 0.0).unwrap();
+        assert!(abs > 0.1 && (signed - abs).abs() < 1e-12, "{abs} {signed}");
+        let (lag, left) = release_lag(&series, &points);
+        assert!((lag - 0.2).abs() < 1e-9 && left < 1e-3, "{lag} {left}");
     }
 
     #[test]

@@ -40,8 +40,9 @@ fn metric(scores: &[(String, f64)], name: &str) -> f64 {
         .1
 }
 
-/// Still water, 0.02 m spacing, 1.5 s: bed pressure within 1 % of the
-/// weight of the water, max speed below 2 % of sqrt(g H), nothing at a wall.
+/// Still water with the paper cases' numerics, 0.02 m spacing, 1.5 s:
+/// bed pressure within 1 % of the weight of the water, max speed below
+/// 0.25 % of sqrt(g H) (measured 0.03 %), nothing pushed off a wall.
 #[test]
 fn hydrostatic_tank_holds_its_pressure() {
     let dir = tempfile::tempdir().unwrap();
@@ -51,32 +52,30 @@ fn hydrostatic_tank_holds_its_pressure() {
     );
     let (s, info) = run_and_score(&c, dir.path());
     assert!(metric(&s, "bed pressure") < 0.01, "{s:?}");
-    assert!(metric(&s, "max speed") < 0.02, "{s:?}");
+    assert!(metric(&s, "max speed") < 0.0025, "{s:?}");
     assert_eq!(info.wall_pushes, 0);
 }
 
-/// Still water at 0.02 m without pressure smoothing: with the density
-/// diffusion (delta = 0.1, hydrostatic part left alone) the acoustic
-/// transient decays and max |v| stays below 0.5 % of sqrt(g H) over 1.2 s
-/// (measured 0.02 %); with neither, the top row goes into tension and the
-/// tank reaches 6.7 % by 1.2 s.
+/// What holds that water still: without the density diffusion, the
+/// artificial viscosity and the density relaxation the acoustic transient
+/// does not decay and max |v| passes 0.25 % of sqrt(g H) within 1.5 s
+/// (measured 0.52 %).
 #[test]
-fn density_diffusion_keeps_still_water_still() {
+fn without_the_damping_terms_still_water_moves() {
     let dir = tempfile::tempdir().unwrap();
     let c = case(
         "hydrostatic",
         &[
             "particles.spacing=0.02",
-            "time.end=1.2",
+            "time.end=1.5",
             "output.interval=0.1",
-            "numerics.pressure_smoothing.enabled=false",
-            "numerics.density_diffusion=0.1",
+            "numerics.density_diffusion=0",
+            "numerics.artificial_viscosity=0",
+            "numerics.density_relaxation.enabled=false",
         ],
     );
-    let (s, info) = run_and_score(&c, dir.path());
-    assert!(metric(&s, "max speed") < 0.005, "{s:?}");
-    assert!(metric(&s, "bed pressure") < 0.01, "{s:?}");
-    assert_eq!(info.wall_pushes, 0);
+    let (s, _) = run_and_score(&c, dir.path());
+    assert!(metric(&s, "max speed") > 0.0025, "{s:?}");
 }
 
 /// Poiseuille at L/10: u(y) within 3 % (L2) of the series at t = 0.1 L^2/nu.
