@@ -60,6 +60,22 @@ pub fn b_jump_limit(f1: f64, s: f64, k: f64) -> Option<f64> {
     bisect(residual, 1.0, Y_MAX)
 }
 
+/// Face-load factor k that the momentum balance needs for a jump at
+/// (F1, Y) over a relative drop S: the force of the step face in units of
+/// the B-jump limit's hydrostatic load from the upstream surface,
+/// k = (Y^2 - 1 - 2 F1^2 (1 - 1/Y)) / (S (2 + S)). k = 1 on the B-jump
+/// limit, [`a_jump_face_load`] on the A-jump limit.
+pub fn face_load_needed(f1: f64, s: f64, y: f64) -> f64 {
+    (y * y - 1.0 - 2.0 * f1 * f1 * (1.0 - 1.0 / y)) / (s * (2.0 + s))
+}
+
+/// The face-load factor of the A-jump limit at tailwater ratio Y: the face
+/// loaded hydrostatically from the tailwater surface, S (2Y - S) / 2,
+/// against the B limit's S (2 + S) / 2.
+pub fn a_jump_face_load(s: f64, y: f64) -> f64 {
+    (2.0 * y - s) / (2.0 + s)
+}
+
 /// A test placed on the chart.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ChartTest {
@@ -329,6 +345,20 @@ mod tests {
             assert!((ga * ((ga - s).powi(2) - 1.0) / (2.0 * (ga - 1.0)) - f1 * f1).abs() < 1e-8);
             assert!((2.0 * f1 * f1 * (1.0 - 1.0 / gb) - (gb * gb - 1.0 - s * (2.0 + s))).abs() < 1e-8);
         }
+    }
+
+    /// The face load needed is 1 on the B-jump limit and the A limit's own
+    /// on the A-jump limit; T6 (observed B-jump) needs 1.62.
+    #[test]
+    fn face_load_needed_is_k_on_both_limits() {
+        for (f1, s) in [(3.0, 0.9), (3.29, 0.91), (3.77, 1.02)] {
+            let yb = b_jump_limit(f1, s, 1.0).unwrap();
+            assert!((face_load_needed(f1, s, yb) - 1.0).abs() < 1e-9);
+            let ya = a_jump_limit(f1, s).unwrap();
+            assert!((face_load_needed(f1, s, ya) - a_jump_face_load(s, ya)).abs() < 1e-9);
+        }
+        let k = face_load_needed(2.94, 0.85, 4.26);
+        assert!((k - 1.62).abs() < 0.01, "{k}");
     }
 
     #[test]

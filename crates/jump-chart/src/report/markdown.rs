@@ -6,7 +6,7 @@ use std::fmt::Write as _;
 use std::path::{Component, Path, PathBuf};
 
 use crate::paper::TESTS;
-use crate::regime::{a_jump_limit, b_jump_limit};
+use crate::regime::{a_jump_face_load, a_jump_limit, b_jump_limit, face_load_needed};
 use crate::summary::SummaryRow;
 
 use super::cases::{CaseData, CASES};
@@ -157,7 +157,10 @@ fn regime_table(out: &mut String) {
     let _ = writeln!(
         out,
         "Table 1 and the momentum limits (REFERENCES.md) at each test's own F1 and s/y1; \
-         simulated types are in the table below.\n"
+         simulated types are in the table below. `face load k needed`: the force of the step face, \
+         in units of the B limit's hydrostatic load from the upstream surface, that balances the \
+         test's momentum (1 on the B-jump limit; in brackets its value on the A-jump limit, the \
+         face loaded from the tailwater surface).\n"
     );
     header(
         out,
@@ -168,6 +171,7 @@ fn regime_table(out: &mut String) {
             "yt/y1",
             "B-jump limit (k = 1)",
             "A-jump limit",
+            "face load k needed (A limit's k)",
             "observed",
         ],
     );
@@ -183,6 +187,11 @@ fn regime_table(out: &mut String) {
                 &format!("{:.2}", t.tailwater_ratio()),
                 &limit(b_jump_limit(f1, s, 1.0)),
                 &limit(a_jump_limit(f1, s)),
+                &format!(
+                    "{:.2} ({:.2})",
+                    face_load_needed(f1, s, t.tailwater_ratio()),
+                    a_jump_face_load(s, t.tailwater_ratio())
+                ),
                 t.observed,
             ],
         );

@@ -161,7 +161,7 @@ mod tests {
         assert!(md.contains("| jump type | T1 | B-wave | B-wave |"), "{md}");
         assert!(md.contains("| A3/A1 eta_down | T2 | 1.056 |"));
         assert!(
-            md.contains("| T1 | 3.29 | 0.91 | 4.75 | 4.54 | 5.22 | B-wave |"),
+            md.contains("| T1 | 3.29 | 0.91 | 4.75 | 4.54 | 5.22 | 1.67 (2.95) | B-wave |"),
             "{md}"
         );
         assert!(md.contains("| T1a | 0.01 | 3012 | 1234.5 | 80.0 | yes |"), "{md}");
