@@ -30,27 +30,21 @@ pub fn pressure_coefficient(p_over_rho2_i: Real, p_over_rho2_j: Real) -> Real {
 /// Viscous coefficient of a pair (Morris et al. 1997 with the eddy
 /// viscosity of paper Eq. 1): (mu_i + mu_j) F_ij r^2 / (r^2 + eta^2), with
 /// mu = rho (nu + nu_T) the dynamic viscosity and F the kernel's gradient
-/// factor (gradW = F r, F < 0). i gets V_j / rho_i times it times v_ij.
+/// factor (gradW = F r, F < 0); `reciprocal` is 1 / (r^2 + eta^2), which
+/// the pair loop shares with other terms. i gets V_j / rho_i times it
+/// times v_ij.
 #[inline]
-pub fn viscous_coefficient(mu_sum: Real, r_sq: Real, f: Real, eta_sq: Real) -> Real {
-    mu_sum * f * r_sq / (r_sq + eta_sq)
+pub fn viscous_coefficient(mu_sum: Real, r_sq: Real, f: Real, reciprocal: Real) -> Real {
+    mu_sum * f * r_sq * reciprocal
 }
 
 /// Monaghan (1992) artificial viscosity Pi_ij, active only for approaching
 /// pairs: Pi_ij = -alpha c0 h (v_ij.r_ij)/(r_ij^2+0.01h^2) / rho_ij, added to
-/// the pressure coefficient.
+/// the pressure coefficient, with rho_ij the mean density; `reciprocal`
+/// is 1 / ((r^2 + 0.01 h^2)(rho_i + rho_j)), so that
+/// Pi_ij = -2 alpha c0 h min(v.r, 0) reciprocal. Branch-free: whether a
+/// pair approaches is a coin toss the branch predictor loses.
 #[inline]
-pub fn artificial_viscosity(
-    alpha_c0_h: Real,
-    rho_sum: Real,
-    vel_ij: Vec2,
-    rij: Vec2,
-    r_sq: Real,
-    eta_sq: Real,
-) -> Real {
-    // Branch-free (whether a pair approaches is a coin toss the branch
-    // predictor loses) and one division:
-    // Pi_ij = -2 alpha c0 h min(v.r, 0) / ((r^2 + eta^2)(rho_i + rho_j)).
-    let vr = vel_ij.dot(&rij).min(0.0);
-    -2.0 * alpha_c0_h * vr / ((r_sq + eta_sq) * rho_sum)
+pub fn artificial_viscosity(alpha_c0_h: Real, vel_ij: Vec2, rij: Vec2, reciprocal: Real) -> Real {
+    -2.0 * alpha_c0_h * vel_ij.dot(&rij).min(0.0) * reciprocal
 }

@@ -40,7 +40,7 @@ use crate::velocity_gradient::VelocityGradient;
 use crate::xsph::ShepardSum;
 
 /// What the pair loop reads of one particle (real or image), packed so that
-/// a neighbour costs one gather of 96 bytes instead of one per field.
+/// a neighbour costs one gather of 104 bytes instead of one per field.
 #[derive(Debug, Clone, Copy, Default)]
 #[repr(C)]
 pub struct PairData {
@@ -59,6 +59,8 @@ pub struct PairData {
     pub p_over_rho2: Real,
     /// Density [kg/m^3].
     pub rho: Real,
+    /// 1 / rho [m^3/kg].
+    pub inv_rho: Real,
     /// Dynamic viscosity rho (nu + nu_T) [Pa s].
     pub mu: Real,
     /// Particle id (an image carries its source's id).
@@ -80,6 +82,7 @@ pub fn pack(particles: &Particles, viscosity: Real, out: &mut Vec<PairData>) {
             vol: p.mass[j] / rho,
             p_over_rho2: p.p[j] / (rho * rho),
             rho,
+            inv_rho: 1.0 / rho,
             mu: rho * (viscosity + p.nu_t[j]),
             id: p.id[j],
         };
@@ -300,22 +303,34 @@ fn pair<const TERMS: u8, const BOTH: bool>(
     let (w, f) = k.value_and_gradient_factor(r_sq);
     let grad = rij * f;
     let vij = di.vel - dj.vel;
+    let rho_sum = di.rho + dj.rho;
+    // The pair's one division: the artificial viscosity and the density
+    // diffusion divide by r^2 + 0.01 h^2, the viscous terms by r^2 + eta^2,
+    // the artificial viscosity and k-epsilon by rho_i + rho_j; one
+    // reciprocal of the product of those the scene's terms use gives each.
+    let den_a = if av || diffusion { r_sq + 0.01 * h_sq } else { 1.0 };
+    let den_v = if viscous { r_sq + VISCOUS_ETA_SQ * h_sq } else { 1.0 };
+    let den_rho = if av || keps { rho_sum } else { 1.0 };
+    let inv = 1.0 / (den_a * den_v * den_rho);
+    let inv_a = inv * den_v * den_rho;
+    let inv_v = inv * den_a * den_rho;
+    let inv_rho_sum = inv * den_a * den_v;
     let mut c = pressure_coefficient(di.p_over_rho2, dj.p_over_rho2);
     if av {
-        c += artificial_viscosity(terms.alpha_c0_h, di.rho + dj.rho, vij, rij, r_sq, 0.01 * h_sq);
+        c += artificial_viscosity(terms.alpha_c0_h, vij, rij, inv_a * inv_rho_sum);
     }
     let mut acc_i = -dj.mass * c * grad;
     let mut acc_j = di.mass * c * grad;
     let (mut dk, mut de) = (0.0, 0.0);
     if viscous {
         let vij_visc = di.vel_visc - dj.vel_visc;
-        let mu = viscous_coefficient(di.mu + dj.mu, r_sq, f, VISCOUS_ETA_SQ * h_sq);
-        acc_i += (dj.vol * mu / di.rho) * vij_visc;
-        acc_j -= (di.vol * mu / dj.rho) * vij_visc;
+        let mu = viscous_coefficient(di.mu + dj.mu, r_sq, f, inv_v);
+        acc_i += (dj.vol * mu * di.inv_rho) * vij_visc;
+        acc_j -= (di.vol * mu * dj.inv_rho) * vij_visc;
         if keps {
             // The k and eps diffusion with the eddy viscosity (sigma applied
             // by the model), in the viscous form.
-            let cke = 2.0 * (kei.nu_t + kej.nu_t) / (di.rho + dj.rho) * f * r_sq / (r_sq + VISCOUS_ETA_SQ * h_sq);
+            let cke = 2.0 * (kei.nu_t + kej.nu_t) * inv_rho_sum * f * r_sq * inv_v;
             dk = cke * (kei.k - kej.k);
             de = cke * (kei.eps - kej.eps);
         }
@@ -338,7 +353,7 @@ fn pair<const TERMS: u8, const BOTH: bool>(
     // are left alone); antisymmetric in the pair.
     let dd = if diffusion {
         let psi = (di.rho - dj.rho) - terms.hydrostatic_density_gradient.dot(&rij);
-        2.0 * terms.delta_c0_h * psi * f * r_sq / (r_sq + 0.01 * h_sq)
+        2.0 * terms.delta_c0_h * psi * f * r_sq * inv_a
     } else {
         0.0
     };
