@@ -34,6 +34,26 @@ struct Args {
     /// Use only the N coarsest spacings of each case.
     #[arg(long)]
     coarsest: Option<usize>,
+    /// Score the runs already in --runs whose run.json says they finished
+    /// (particles, steps and wall time from it) and run only the others:
+    /// a changed metric needs no rerun.
+    #[arg(long)]
+    rescore: bool,
+}
+
+/// Particles, steps and wall time of a finished run from its run.json;
+/// None if it has none or did not finish.
+fn finished_run(out: &std::path::Path) -> Option<(f64, u64, f64)> {
+    let text = std::fs::read_to_string(out.join("run.json")).ok()?;
+    let v: serde_json::Value = serde_json::from_str(&text).ok()?;
+    if v["finished"] != serde_json::Value::Bool(true) || !out.join("frames.parquet").exists() {
+        return None;
+    }
+    Some((
+        v["fluid_particles"].as_f64()?,
+        v["steps"].as_u64()?,
+        v["wall_s"].as_f64()?,
+    ))
 }
 
 fn main() -> Result<()> {
@@ -63,6 +83,28 @@ fn main() -> Result<()> {
                 case_text: toml::to_string(&case)?,
                 ..RunOptions::new(out.clone())
             };
+            if let Some((particles, steps, wall_s)) = finished_run(&out).filter(|_| args.rescore) {
+                let frames = read_frames(&out.join("frames.parquet"))?;
+                let scores =
+                    score_run(&case, &frames, &args.data).with_context(|| format!("{}: scoring", case.name))?;
+                for s in scores {
+                    eprintln!(
+                        "{:>14} dx={dx:<7} (rescored)  {:<22} {:.4e}",
+                        case.name, s.metric, s.error
+                    );
+                    rows.push(SummaryRow {
+                        case: case.name.clone(),
+                        spacing: dx,
+                        particles,
+                        steps,
+                        wall_s,
+                        metric: s.metric,
+                        error: s.error,
+                        order: None,
+                    });
+                }
+                continue;
+            }
             // A rung the solver stopped is a result: it goes into the summary
             // as one score (error NaN, the stop time in the metric) and the
             // ladder carries on; the exit status says it happened.
