@@ -50,7 +50,7 @@ demo: build
 # are drawn all the same, and the exit status is sph-validate's.
 validate: build
 	status=0; $(RELEASE)/sph-validate $(VALIDATION_CASES) --runs runs/validation \
-	  --summary reports/validation/summary.csv || status=$$?; \
+	  --summary reports/validation/summary.csv $(VALIDATE_FLAGS) || status=$$?; \
 	$(RELEASE)/jump-chart validation reports/validation/summary.csv -o reports/validation && exit $$status
 
 stability: build
