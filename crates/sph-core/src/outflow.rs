@@ -70,12 +70,23 @@ pub struct Tailgate {
     pub station_x: Real,
     /// Half-width of the measuring window around the station [m].
     pub half_width: Real,
-    /// Target depth at the station [m] (Table 1's yt).
+    /// Target depth at the station [m] (Table 1's yt; for a gate that
+    /// holds a jump's toe, the mean depth its window reads with the toe
+    /// at the window's centre).
     pub target: Real,
+    /// Nominal head of the buffer [m] (yt): the head before the
+    /// controller engages without a ramp, and the centre of its range.
+    pub head: Real,
     /// Discharge per unit width the buffer passes at the target, Vt yt [m^2/s].
     pub discharge: Real,
     /// Integral time: a depth error e moves the head by e per this time [s].
     pub response_time: Real,
+    /// Proportional control instead (None: integral): the head is
+    /// `head` + gain x (target - measured). A gate that holds a toe needs
+    /// it: the toe integrates the head's error by itself (it moves while
+    /// the momentum is out of balance), and an integral gate on that
+    /// oscillated (session 11: the toe between 0.05 and 1.4 m).
+    pub gain: Option<Real>,
     /// Time constant of the low-pass filter on the measured depth [s].
     pub filter_time: Real,
     /// Control the momentum depth instead of the surface depth.
@@ -109,7 +120,7 @@ impl Tailgate {
     /// and integrating the error while it fills winds the head up (at 0.9
     /// the head rose to 1.06 yt on T1 by 12 s and the level overshot).
     pub const ENGAGE: Real = 1.0;
-    /// The head stays within this factor of the target either way.
+    /// The head stays within this factor of the nominal head either way.
     pub const RANGE: Real = 1.5;
 
     /// Update the buffer `out` at `time` from the depth `measured` at the
@@ -139,8 +150,11 @@ impl Tailgate {
             Some(f) => f + (measured - f) * (dt / self.filter_time).min(1.0),
         };
         state.filtered = Some(filtered);
-        let head = out.depth + (target - filtered) * dt / self.response_time;
-        out.depth = head.clamp(self.target / Self::RANGE, self.target * Self::RANGE);
+        let head = match self.gain {
+            Some(k) => self.head + k * (target - filtered),
+            None => out.depth + (target - filtered) * dt / self.response_time,
+        };
+        out.depth = head.clamp(self.head / Self::RANGE, self.head * Self::RANGE);
         out.velocity = self.discharge / out.depth;
     }
 
@@ -306,8 +320,10 @@ mod tests {
             station_x: 1.67,
             half_width: 0.05,
             target: 0.16,
+            head: 0.16,
             discharge: 0.064,
             response_time: 5.0,
+            gain: None,
             filter_time: 1.0,
             momentum: false,
             ramp: None,
@@ -343,6 +359,37 @@ mod tests {
         assert_eq!(state.filtered, Some(0.16));
         g.update(&mut state, &mut out, 0.165, 0.165, 22.0);
         assert!((out.depth - (0.16 - 0.005 / 5.0)).abs() < 1e-12, "{}", out.depth);
+    }
+
+    /// A gate that holds a jump's toe: its window reads the mean of y1 and
+    /// y2 with the toe at the centre, and the head is yt's. A toe gone
+    /// upstream (the window deeper than the target) lowers the head, and
+    /// the head's range is about yt, not about the window's target.
+    #[test]
+    fn a_toe_holding_gate_lowers_the_head_when_the_toe_goes_upstream() {
+        let g = Tailgate {
+            target: 0.09,
+            head: 0.1465,
+            discharge: 0.0675,
+            ..gate()
+        };
+        let mut out = gated_buffer(g, 0.1465, 0.0675 / 0.1465);
+        let mut state = TailgateState::default();
+        g.update(&mut state, &mut out, 0.09, 0.09, 0.0);
+        assert_eq!(state.filtered, Some(0.09));
+        assert_eq!(out.depth, 0.1465);
+        g.update(&mut state, &mut out, 0.10, 0.10, 1.0);
+        assert!((out.depth - (0.1465 - 0.01 / 5.0)).abs() < 1e-12, "{}", out.depth);
+        for k in 2..2000 {
+            g.update(&mut state, &mut out, 0.20, 0.20, k as Real);
+        }
+        assert!((out.depth - 0.1465 / Tailgate::RANGE).abs() < 1e-12, "{}", out.depth);
+        // Proportional: the head is yt's plus the gain times the error, at once.
+        let p = Tailgate { gain: Some(0.5), ..g };
+        let mut state = TailgateState::default();
+        p.update(&mut state, &mut out, 0.09, 0.09, 0.0);
+        p.update(&mut state, &mut out, 0.10, 0.10, 1.0);
+        assert!((out.depth - (0.1465 - 0.5 * 0.01)).abs() < 1e-12, "{}", out.depth);
     }
 
     #[test]

@@ -410,6 +410,22 @@ pub enum SceneSection {
         /// Starting fraction of yt of the ramp.
         #[serde(default = "default_tailgate_ramp_from")]
         tailgate_ramp_from: f64,
+        /// Half-width of the tailgate's measuring window [m].
+        #[serde(
+            default = "default_tailgate_window",
+            skip_serializing_if = "is_default_tailgate_window"
+        )]
+        tailgate_window: f64,
+        /// Depth the tailgate holds at its station [m] (absent: yt). With
+        /// `tailgate_measure = "depth"`, a wide window centred where the toe
+        /// should sit and (y1 + yt) / 2 here, the gate holds the jump's toe,
+        /// as a laboratory sets a jump; the head stays about yt.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        tailgate_setpoint: Option<f64>,
+        /// Proportional tailgate [-]: the head is yt + gain x (setpoint -
+        /// measured) (absent: integral control with `tailgate_response`).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        tailgate_gain: Option<f64>,
     },
 }
 
@@ -430,6 +446,14 @@ fn default_tailgate_station() -> f64 {
 
 fn default_tailgate_ramp_from() -> f64 {
     0.8
+}
+
+fn default_tailgate_window() -> f64 {
+    0.05
+}
+
+fn is_default_tailgate_window(w: &f64) -> bool {
+    *w == default_tailgate_window()
 }
 
 fn default_tailgate_response() -> f64 {
@@ -687,6 +711,9 @@ fn check_case(case: &Case, file: &str) -> Result<(), CaseError> {
         tailgate_response,
         tailgate_ramp,
         tailgate_ramp_from,
+        tailgate_window,
+        tailgate_setpoint,
+        tailgate_gain,
         bed,
         inflow_at_drop,
         ..
@@ -745,6 +772,37 @@ fn check_case(case: &Case, file: &str) -> Result<(), CaseError> {
         }
         if !is_positive(*tailgate_response) {
             return invalid("scene.tailgate_response", *tailgate_response, "must be positive");
+        }
+        let window_fits = *tailgate_station >= *tailgate_window
+            && *tailgate_station + *tailgate_window <= length - 2.0 * h - step_x.unwrap_or(0.0);
+        if !window_fits {
+            return invalid(
+                "scene.tailgate_window",
+                *tailgate_window,
+                "the window around the station must lie between the drop (or the inflow) and the outflow buffer",
+            );
+        }
+        if !(*tailgate_window >= 1.5 * dx && *tailgate_window < 0.5 * length) {
+            return invalid(
+                "scene.tailgate_window",
+                *tailgate_window,
+                "must be at least 1.5 spacings and under half the channel",
+            );
+        }
+        if let Some(k) = tailgate_gain.filter(|k| !is_positive(*k)) {
+            return invalid("scene.tailgate_gain", k, "must be positive");
+        }
+        if let Some(sp) = *tailgate_setpoint {
+            if !(sp > 0.0 && sp < sph_core::Tailgate::RANGE * tailwater_depth) {
+                return invalid("scene.tailgate_setpoint", sp, "must be positive and below 1.5 yt");
+            }
+            if *tailgate_ramp > 0.0 {
+                return invalid(
+                    "scene.tailgate_setpoint",
+                    sp,
+                    "a ramp raises yt itself; use scene.tailgate_ramp = 0 with a setpoint",
+                );
+            }
         }
         if !(*tailgate_ramp >= 0.0 && tailgate_ramp.is_finite()) {
             return invalid("scene.tailgate_ramp", *tailgate_ramp, "must not be negative");
@@ -883,6 +941,42 @@ mod tests {
         ];
         let on = toml::to_string(&parse_case(&t5, "T5.toml", "T5", &on).unwrap()).unwrap();
         assert!(on.contains("inflow_at_drop = true"), "{on}");
+    }
+
+    #[test]
+    fn a_toe_holding_tailgate_is_checked() {
+        let text = std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../cases/validation/classical_jump.toml"
+        ))
+        .unwrap();
+        let hold = |extra: &[&str]| {
+            let mut set: Vec<String> = [
+                "scene.tailgate_measure=\"depth\"",
+                "scene.tailgate_window=0.25",
+                "scene.tailgate_setpoint=0.0908",
+                "scene.tailgate_station=1.45",
+            ]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+            set.extend(extra.iter().map(|s| s.to_string()));
+            parse_case(&text, "classical_jump.toml", "classical_jump", &set)
+        };
+        assert!(hold(&[]).is_ok());
+        let e = hold(&["scene.tailgate_ramp=20"]).unwrap_err().to_string();
+        assert!(
+            e.contains("classical_jump.toml") && e.contains("scene.tailgate_setpoint"),
+            "{e}"
+        );
+        let e = hold(&["scene.tailgate_window=1.6"]).unwrap_err().to_string();
+        assert!(e.contains("scene.tailgate_window"), "{e}");
+        // Off, the new keys stay out of the case text (the checkpoint digest).
+        let plain = toml::to_string(&parse_case(&text, "classical_jump.toml", "c", &[]).unwrap()).unwrap();
+        assert!(
+            !plain.contains("tailgate_window") && !plain.contains("tailgate_setpoint"),
+            "{plain}"
+        );
     }
 
     #[test]

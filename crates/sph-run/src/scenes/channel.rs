@@ -115,6 +115,12 @@ pub struct GateSpec {
     pub momentum: bool,
     /// Raise the gate from below yt at the start.
     pub ramp: Option<TailgateRamp>,
+    /// Half-width of the measuring window [m].
+    pub window: f64,
+    /// Depth held at the station [m] (None: yt).
+    pub setpoint: Option<f64>,
+    /// Proportional gain (None: integral control).
+    pub gain: Option<f64>,
 }
 
 /// Build the channel into `scene`.
@@ -131,15 +137,19 @@ pub fn build(scene: &mut Scene, spec: &ChannelSpec) -> ChannelGeometry {
     };
     let tailgate = spec.tailgate.map(|gate| Tailgate {
         station_x: spec.length - 2.0 * h - gate.station,
-        half_width: 0.05,
-        target: spec.yt,
+        half_width: gate.window,
+        target: gate.setpoint.unwrap_or(spec.yt),
+        head: spec.yt,
         discharge: spec.vt * spec.yt,
         response_time: gate.response,
+        gain: gate.gain,
         filter_time: 1.0,
         momentum: gate.momentum,
         ramp: gate.ramp,
     });
-    let head = tailgate.map_or(spec.yt, |g| g.target_at(0.0));
+    let head = tailgate
+        .filter(|g| g.ramp.is_some())
+        .map_or(spec.yt, |g| g.target_at(0.0));
     let outflow = Outflow {
         section_x: spec.length - 2.0 * h,
         width: 2.0 * h,

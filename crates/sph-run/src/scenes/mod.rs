@@ -128,6 +128,9 @@ pub fn build_scene(case: &Case) -> BuiltScene {
             tailgate_measure,
             tailgate_ramp,
             tailgate_ramp_from,
+            tailgate_window,
+            tailgate_setpoint,
+            tailgate_gain,
         } => {
             let step_x = step_x.filter(|_| *step_height > 0.0);
             let spec = ChannelSpec {
@@ -154,6 +157,9 @@ pub fn build_scene(case: &Case) -> BuiltScene {
                         from: *tailgate_ramp_from,
                         time: *tailgate_ramp,
                     }),
+                    window: *tailgate_window,
+                    setpoint: *tailgate_setpoint,
+                    gain: *tailgate_gain,
                 }),
                 slip: match bed {
                     BedCondition::NoSlip => Slip::NoSlip,
