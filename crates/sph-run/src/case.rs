@@ -972,7 +972,8 @@ mod tests {
         let e = hold(&["scene.tailgate_window=1.6"]).unwrap_err().to_string();
         assert!(e.contains("scene.tailgate_window"), "{e}");
         // Off, the new keys stay out of the case text (the checkpoint digest).
-        let plain = toml::to_string(&parse_case(&text, "classical_jump.toml", "c", &[]).unwrap()).unwrap();
+        let t1 = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../cases/T1.toml")).unwrap();
+        let plain = toml::to_string(&parse_case(&t1, "T1.toml", "T1", &[]).unwrap()).unwrap();
         assert!(
             !plain.contains("tailgate_window") && !plain.contains("tailgate_setpoint"),
             "{plain}"
