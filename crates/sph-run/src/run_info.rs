@@ -1,6 +1,9 @@
 //! `run.json`: what was run, how long it took and how it ended, plus the
 //! geometry the analysis stages need (DESIGN.md file contract).
 
+use std::path::Path;
+
+use anyhow::{Context, Result};
 use serde::Serialize;
 
 use crate::scenes::Geometry;
@@ -70,4 +73,48 @@ pub struct RunInfo {
     pub git_revision: String,
     /// Walls, periodic extents and bounds.
     pub geometry: Geometry,
+}
+
+/// The figures of a `run.json` that the stability report and `sph-validate
+/// --rescore` read back.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunSummary {
+    /// Simulated time reached [s].
+    pub sim_time: f64,
+    /// Steps taken.
+    pub steps: u64,
+    /// Largest |rho/rho0 - 1| of a fluid particle [-].
+    pub max_density_deviation: f64,
+    /// Smallest and largest time step [s].
+    pub dt_min: f64,
+    /// Largest time step [s].
+    pub dt_max: f64,
+    /// Step-loop wall time [s].
+    pub wall_s: f64,
+    /// Fluid particles, mean over the frames.
+    pub fluid_particles: f64,
+    /// The run reached its end (`finished` is `true`, not a reason).
+    pub finished: bool,
+}
+
+/// Read the summary from a `run.json`.
+pub fn read_run_summary(path: &Path) -> Result<RunSummary> {
+    let text = std::fs::read_to_string(path).with_context(|| format!("{}: cannot read", path.display()))?;
+    let v: serde_json::Value =
+        serde_json::from_str(&text).with_context(|| format!("{}: not valid JSON", path.display()))?;
+    let num = |key: &str| {
+        v.get(key)
+            .and_then(serde_json::Value::as_f64)
+            .with_context(|| format!("{}: missing number `{key}`", path.display()))
+    };
+    Ok(RunSummary {
+        sim_time: num("sim_time")?,
+        steps: num("steps")? as u64,
+        max_density_deviation: num("max_density_deviation")?,
+        dt_min: num("dt_min")?,
+        dt_max: num("dt_max")?,
+        wall_s: num("wall_s")?,
+        fluid_particles: num("fluid_particles")?,
+        finished: v.get("finished") == Some(&serde_json::Value::Bool(true)),
+    })
 }

@@ -15,6 +15,7 @@ use anyhow::{bail, Context, Result};
 use serde::Deserialize;
 
 use crate::frames_reader::read_frames;
+use crate::run_info::RunSummary;
 
 /// One entry of the matrix.
 #[derive(Debug, Clone, Deserialize)]
@@ -103,43 +104,6 @@ impl Outcome {
             Outcome::Crashed(s) => format!("CRASHED: {s}"),
         }
     }
-}
-
-/// The figures of `run.json` the report uses.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RunSummary {
-    /// Simulated time reached [s].
-    pub sim_time: f64,
-    /// Steps taken.
-    pub steps: u64,
-    /// Largest |rho/rho0 - 1| of a fluid particle [-].
-    pub max_density_deviation: f64,
-    /// Smallest and largest time step [s].
-    pub dt_min: f64,
-    /// Largest time step [s].
-    pub dt_max: f64,
-    /// Step-loop wall time [s].
-    pub wall_s: f64,
-}
-
-/// Read the summary from a `run.json`.
-pub fn read_run_summary(path: &Path) -> Result<RunSummary> {
-    let text = std::fs::read_to_string(path).with_context(|| format!("{}: cannot read", path.display()))?;
-    let v: serde_json::Value =
-        serde_json::from_str(&text).with_context(|| format!("{}: not valid JSON", path.display()))?;
-    let num = |key: &str| {
-        v.get(key)
-            .and_then(serde_json::Value::as_f64)
-            .with_context(|| format!("{}: missing number `{key}`", path.display()))
-    };
-    Ok(RunSummary {
-        sim_time: num("sim_time")?,
-        steps: num("steps")? as u64,
-        max_density_deviation: num("max_density_deviation")?,
-        dt_min: num("dt_min")?,
-        dt_max: num("dt_max")?,
-        wall_s: num("wall_s")?,
-    })
 }
 
 /// What the report says about one run.

@@ -7,7 +7,8 @@ use std::sync::Mutex;
 
 use anyhow::{Context, Result};
 use clap::Parser;
-use sph_run::stability::{frame_balance, load_matrix, read_run_summary, report, Outcome, StabilityRow};
+use sph_run::run_info::read_run_summary;
+use sph_run::stability::{frame_balance, load_matrix, report, Outcome, StabilityRow};
 
 /// Run every case of the stability matrix (each its own `sph-run` process,
 /// one thread each) and write the report.

@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use anyhow::{Context, Result};
 use clap::Parser;
 use sph_run::frames_reader::read_frames;
+use sph_run::run_info::read_run_summary;
 use sph_run::validation::{observed_orders, score_run, summary_csv, Score, SummaryRow};
 use sph_run::{load_case, run_case, RunOptions, RunOutcome};
 
@@ -41,21 +42,6 @@ struct Args {
     rescore: bool,
 }
 
-/// Particles, steps and wall time of a finished run from its run.json;
-/// None if it has none or did not finish.
-fn finished_run(out: &std::path::Path) -> Option<(f64, u64, f64)> {
-    let text = std::fs::read_to_string(out.join("run.json")).ok()?;
-    let v: serde_json::Value = serde_json::from_str(&text).ok()?;
-    if v["finished"] != serde_json::Value::Bool(true) || !out.join("frames.parquet").exists() {
-        return None;
-    }
-    Some((
-        v["fluid_particles"].as_f64()?,
-        v["steps"].as_u64()?,
-        v["wall_s"].as_f64()?,
-    ))
-}
-
 fn main() -> Result<()> {
     let args = Args::parse();
     let mut rows = Vec::new();
@@ -83,63 +69,53 @@ fn main() -> Result<()> {
                 case_text: toml::to_string(&case)?,
                 ..RunOptions::new(out.clone())
             };
-            if let Some((particles, steps, wall_s)) = finished_run(&out).filter(|_| args.rescore) {
+            // Particles, steps and wall time of the rung, and its scores.
+            let previous = read_run_summary(&out.join("run.json"))
+                .ok()
+                .filter(|r| args.rescore && r.finished && out.join("frames.parquet").exists());
+            let (particles, steps, wall_s, scores) = if let Some(r) = previous {
                 let frames = read_frames(&out.join("frames.parquet"))?;
                 let scores =
                     score_run(&case, &frames, &args.data).with_context(|| format!("{}: scoring", case.name))?;
-                for s in scores {
-                    eprintln!(
-                        "{:>14} dx={dx:<7} (rescored)  {:<22} {:.4e}",
-                        case.name, s.metric, s.error
-                    );
-                    rows.push(SummaryRow {
-                        case: case.name.clone(),
-                        spacing: dx,
-                        particles,
-                        steps,
-                        wall_s,
-                        metric: s.metric,
-                        error: s.error,
-                        order: None,
-                    });
-                }
-                continue;
-            }
-            // A rung the solver stopped is a result: it goes into the summary
-            // as one score (error NaN, the stop time in the metric) and the
-            // ladder carries on; the exit status says it happened.
-            let (info, scores) = match run_case(&case, &opts)? {
-                RunOutcome::Finished(info) => {
-                    let frames = read_frames(&out.join("frames.parquet"))?;
-                    let scores =
-                        score_run(&case, &frames, &args.data).with_context(|| format!("{}: scoring", case.name))?;
-                    (info, scores)
-                }
-                RunOutcome::Stopped(info, e) => {
-                    eprintln!("{}: dx = {dx}: stopped: {e}", case.name);
-                    stopped.push(format!("{} dx = {dx}", case.name));
-                    let metric = format!("stopped at t = {:.2} s", info.sim_time);
-                    (
-                        info,
-                        vec![Score {
-                            metric,
-                            error: f64::NAN,
-                        }],
-                    )
-                }
-                RunOutcome::Interrupted(_) => anyhow::bail!("{}: dx = {dx}: interrupted", case.name),
+                (r.fluid_particles, r.steps, r.wall_s, scores)
+            } else {
+                // A rung the solver stopped is a result: it goes into the summary
+                // as one score (error NaN, the stop time in the metric) and the
+                // ladder carries on; the exit status says it happened.
+                let (info, scores) = match run_case(&case, &opts)? {
+                    RunOutcome::Finished(info) => {
+                        let frames = read_frames(&out.join("frames.parquet"))?;
+                        let scores =
+                            score_run(&case, &frames, &args.data).with_context(|| format!("{}: scoring", case.name))?;
+                        (info, scores)
+                    }
+                    RunOutcome::Stopped(info, e) => {
+                        eprintln!("{}: dx = {dx}: stopped: {e}", case.name);
+                        stopped.push(format!("{} dx = {dx}", case.name));
+                        let metric = format!("stopped at t = {:.2} s", info.sim_time);
+                        (
+                            info,
+                            vec![Score {
+                                metric,
+                                error: f64::NAN,
+                            }],
+                        )
+                    }
+                    RunOutcome::Interrupted(_) => anyhow::bail!("{}: dx = {dx}: interrupted", case.name),
+                };
+                (info.fluid_particles, info.steps, info.wall_s, scores)
             };
             for s in scores {
                 eprintln!(
                     "{:>14} dx={dx:<7} {:>7.0} particles {:>8.1} s  {:<22} {:.4e}",
-                    case.name, info.fluid_particles, info.wall_s, s.metric, s.error
+                    case.name, particles, wall_s, s.metric, s.error
                 );
                 rows.push(SummaryRow {
                     case: case.name.clone(),
                     spacing: dx,
-                    particles: info.fluid_particles,
-                    steps: info.steps,
-                    wall_s: info.wall_s,
+                    particles,
+                    steps,
+                    wall_s,
                     metric: s.metric,
                     error: s.error,
                     order: None,
