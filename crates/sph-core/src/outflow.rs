@@ -75,7 +75,8 @@ pub struct Tailgate {
     /// at the window's centre).
     pub target: Real,
     /// Nominal head of the buffer [m] (yt): the head before the
-    /// controller engages without a ramp, and the centre of its range.
+    /// controller engages (on a ramp, scaled as the target), and the
+    /// centre of its range.
     pub head: Real,
     /// Discharge per unit width the buffer passes at the target, Vt yt [m^2/s].
     pub discharge: Real,
@@ -128,7 +129,7 @@ impl Tailgate {
     /// surface depth there, which decides when the controller engages (the
     /// momentum depth of the first surge passing a station still filling
     /// read above yt, and the head then wound up to 1.26 yt on T1 by 14 s).
-    /// Until it engages, the head is the ramp's target (yt without a ramp);
+    /// Until it engages, the head is [`Self::head_at`] (yt without a ramp);
     /// it engages only once the ramp is over: engaged on the ramp, it met a
     /// station still filling below the low early target, integrated that
     /// error and wound the head up to 1.17 yt by 28 s (T1), and the
@@ -142,8 +143,8 @@ impl Tailgate {
                 if surface >= Self::ENGAGE * target && self.ramp.is_none_or(|r| time >= r.time) {
                     state.filtered = Some(measured);
                 } else if self.ramp.is_some() {
-                    out.depth = target;
-                    out.velocity = self.discharge / target;
+                    out.depth = self.head_at(time);
+                    out.velocity = self.discharge / out.depth;
                 }
                 return;
             }
@@ -158,11 +159,23 @@ impl Tailgate {
         out.velocity = self.discharge / out.depth;
     }
 
-    /// The depth the gate holds at `time` [s]: yt, or on the ramp below it.
+    /// The depth the gate holds at `time` [s]: the target, or on the ramp
+    /// below it.
     pub fn target_at(&self, time: Real) -> Real {
+        self.target * self.ramp_fraction(time)
+    }
+
+    /// The head before the controller engages at `time` [s]: the nominal
+    /// head, or on the ramp below it (the buffer's head at t = 0).
+    pub fn head_at(&self, time: Real) -> Real {
+        self.head * self.ramp_fraction(time)
+    }
+
+    /// The ramp's fraction of the full head and target at `time` [s].
+    fn ramp_fraction(&self, time: Real) -> Real {
         match self.ramp {
-            Some(r) if time < r.time => self.target * (r.from + (1.0 - r.from) * (time / r.time).max(0.0)),
-            _ => self.target,
+            Some(r) if time < r.time => r.from + (1.0 - r.from) * (time / r.time).max(0.0),
+            _ => 1.0,
         }
     }
 

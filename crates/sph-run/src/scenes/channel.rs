@@ -147,9 +147,7 @@ pub fn build(scene: &mut Scene, spec: &ChannelSpec) -> ChannelGeometry {
         momentum: gate.momentum,
         ramp: gate.ramp,
     });
-    let head = tailgate
-        .filter(|g| g.ramp.is_some())
-        .map_or(spec.yt, |g| g.target_at(0.0));
+    let head = tailgate.map_or(spec.yt, |g| g.head_at(0.0));
     let outflow = Outflow {
         section_x: spec.length - 2.0 * h,
         width: 2.0 * h,
