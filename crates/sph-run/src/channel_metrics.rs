@@ -8,15 +8,28 @@
 //!   `discharge x=0.5`, `discharge x=1.0` (|<q> - V1 y1| / (V1 y1)),
 //!   averaged over 2 s <= t <= 12 s, and `count drift`
 //!   (max |N - <N>| / <N> of the fluid particle count after 2 s).
-//! - Classical jump (tailwater above the inflow depth): `depth 1m past toe`
-//!   (|<depth> - yt| / yt, 1 m downstream of the mean toe, or 0.3 m
-//!   upstream of the outflow section if that is nearer), and `toe outside`
-//!   (fraction of frames after 2 s whose toe is closer than 0.1 m to the
+//! - Classical jump (tailwater above the inflow depth), at the station 1 m
+//!   downstream of the mean toe (or 0.3 m upstream of the outflow section
+//!   if that is nearer), averaged over the frames after 2 s:
+//!   `depth 1m past toe` (|<depth> - yt| / yt), `momentum 1m past toe`
+//!   (|<M> - M1| / M1, M = sum((u^2 + p / rho0) V) / w the momentum flux
+//!   per unit width and density, M1 = V1^2 y1 + g y1^2 / 2 the inflow's:
+//!   Belanger's balance itself, which holds wherever the bed is
+//!   frictionless), `velocity non-uniformity 1m past toe` (beta - 1, beta =
+//!   <sum(u^2 V) / w> <depth> / <q>^2 the momentum coefficient: Belanger
+//!   assumes beta = 1 downstream, and with M kept a flow with beta > 1 is
+//!   shallower than yt by about (beta - 1) F2^2 / (1 - F2^2)), and `toe
+//!   outside` (fraction of frames whose toe is closer than 0.1 m to the
 //!   inflow section, or not found before the outflow buffer).
 //!
-//! The surface of a column of width Sigma is the highest particle plus
-//! Sigma/2; the discharge through a section is sum(u V) / w over a strip
-//! of width w = 2 Sigma, with V = Sigma^2 (every particle's area at start).
+//! The depth at a section is the water's volume in a strip of width
+//! w = 2 Sigma over w, sum(V) / w with V = m / rho = rho0 Sigma^2 / rho:
+//! on a disordered free surface the highest particle of a column misses the
+//! top row in some frames (in the tailwater of the classical jump at
+//! 0.01 m it read 2.0 % below the water's volume). The toe's surface of a
+//! column of width Sigma is the highest particle plus Sigma/2. The
+//! discharge through a section is sum(u V) / w over the same strip, with
+//! V = Sigma^2 (every particle's area at start).
 
 use anyhow::{bail, Result};
 
@@ -41,6 +54,34 @@ pub fn surface(f: &Frame, x0: f64, dx: f64) -> Option<f64> {
         .map(|i| f.y[i])
         .fold(f64::NEG_INFINITY, f64::max);
     top.is_finite().then_some(top + 0.5 * dx)
+}
+
+/// Depth [m] of the water at the section `x0`: the volume of the
+/// particles in the strip of width 2 `dx` around it over the strip's width
+/// (V = rho0 dx^2 / rho).
+pub fn volume_depth(f: &Frame, x0: f64, dx: f64, rho0: f64) -> f64 {
+    let w = 2.0 * dx;
+    let volume: f64 = (0..f.x.len())
+        .filter(|&i| (f.x[i] - x0).abs() < 0.5 * w)
+        .map(|i| rho0 * dx * dx / f.rho[i])
+        .sum();
+    volume / w
+}
+
+/// Fluxes per unit width through the section at `x0` over the strip of
+/// width 2 `dx` (V = rho0 dx^2 / rho): (depth [m], discharge [m^2/s],
+/// sum(u^2 V) / w [m^3/s^2], sum(p / rho0 V) / w [m^3/s^2]).
+pub fn section_fluxes(f: &Frame, x0: f64, dx: f64, rho0: f64) -> [f64; 4] {
+    let w = 2.0 * dx;
+    let mut sums = [0.0; 4];
+    for i in (0..f.x.len()).filter(|&i| (f.x[i] - x0).abs() < 0.5 * w) {
+        let vol = rho0 * dx * dx / f.rho[i];
+        sums[0] += vol;
+        sums[1] += f.u[i] * vol;
+        sums[2] += f.u[i] * f.u[i] * vol;
+        sums[3] += f.p[i] / rho0 * vol;
+    }
+    sums.map(|s| s / w)
 }
 
 /// Discharge per unit width [m^2/s] through the section at `x0`.
@@ -134,6 +175,7 @@ pub fn score_channel(case: &Case, frames: &[Frame]) -> Result<Vec<Score>> {
     let friction = *bed_condition == BedCondition::WallFunction;
     let (y1, v1, yt) = (*y1, *v1, *yt);
     let dx = case.particles.spacing;
+    let rho0 = case.fluid.rho0;
     let x_outflow = length - 2.0 * case.particles.h_over_spacing * dx;
     let bed = |x: f64| bed_at(*step_x, *step_height, x);
     let after: Vec<&Frame> = frames.iter().filter(|f| f.t >= SPIN_UP - 1e-9).collect();
@@ -148,11 +190,7 @@ pub fn score_channel(case: &Case, frames: &[Frame]) -> Result<Vec<Score>> {
     if (yt - y1).abs() <= 0.01 * y1 {
         let window: Vec<&Frame> = after.iter().copied().filter(|f| f.t <= AVERAGE_END + 1e-9).collect();
         for x0 in [0.5, 1.0] {
-            let depths: Vec<f64> = window
-                .iter()
-                .filter_map(|f| surface(f, x0, dx))
-                .map(|e| e - bed(x0))
-                .collect();
+            let depths: Vec<f64> = window.iter().map(|f| volume_depth(f, x0, dx, rho0)).collect();
             let q: Vec<f64> = window.iter().map(|f| discharge(f, x0, dx)).collect();
             let reference = if friction {
                 friction_depth(y1, v1, case.fluid.viscosity, x0)
@@ -174,12 +212,13 @@ pub fn score_channel(case: &Case, frames: &[Frame]) -> Result<Vec<Score>> {
         let found: Vec<f64> = toes.iter().flatten().copied().collect();
         let mean_toe = mean(&found);
         let station = (mean_toe + 1.0).min(x_outflow - 0.3);
-        let depths: Vec<f64> = after
-            .iter()
-            .filter_map(|f| surface(f, station, dx))
-            .map(|e| e - bed(station))
-            .collect();
-        out.push(s("depth 1m past toe", (mean(&depths) - yt).abs() / yt));
+        let fluxes: Vec<[f64; 4]> = after.iter().map(|f| section_fluxes(f, station, dx, rho0)).collect();
+        let [depth, q, u2, p] = [0, 1, 2, 3].map(|k| mean(&fluxes.iter().map(|s| s[k]).collect::<Vec<_>>()));
+        let g = -case.fluid.gravity[1];
+        let m1 = v1 * v1 * y1 + 0.5 * g * y1 * y1;
+        out.push(s("depth 1m past toe", (depth - yt).abs() / yt));
+        out.push(s("momentum 1m past toe", (u2 + p - m1).abs() / m1));
+        out.push(s("velocity non-uniformity 1m past toe", u2 * depth / (q * q) - 1.0));
         out.push(s("toe outside", outside as f64 / after.len() as f64));
     }
     let counts: Vec<f64> = after.iter().map(|f| f.x.len() as f64).collect();
@@ -203,6 +242,8 @@ mod tests {
                 f.y.push(y);
                 f.u.push(1.0);
                 f.v.push(0.0);
+                f.p.push(1000.0 * 9.81 * (depth_of(x) - y));
+                f.rho.push(1000.0);
                 y += dx;
             }
             x += dx;
@@ -240,5 +281,35 @@ mod tests {
         assert!((discharge(&f, 0.3, dx) - 0.04).abs() < 1e-9);
         let t = toe(&f, dx, |_| 0.0, 0.04, 0.15, 1.4).unwrap();
         assert!((t - 0.605).abs() < dx, "toe {t}");
+    }
+
+    #[test]
+    fn section_fluxes_of_a_hydrostatic_layer_are_its_depth_discharge_and_momentum() {
+        // 15 rows at u = 1 m/s with hydrostatic pressure: the midpoint rule
+        // is exact for the linear pressure, so M = U^2 y + g y^2 / 2.
+        let dx = 0.01;
+        let f = layer(|_| 0.15, dx, 1.0);
+        let [depth, q, u2, p] = section_fluxes(&f, 0.5, dx, 1000.0);
+        assert!((depth - 0.15).abs() < 1e-12, "{depth}");
+        assert!((volume_depth(&f, 0.5, dx, 1000.0) - depth).abs() < 1e-15);
+        assert!((q - 0.15).abs() < 1e-12 && (u2 - 0.15).abs() < 1e-12, "{q} {u2}");
+        assert!((p - 0.5 * 9.81 * 0.15 * 0.15).abs() < 1e-12, "{p}");
+        // Denser water fills less volume: 1 % denser, 1 % shallower.
+        let mut dense = f.clone();
+        dense.rho.iter_mut().for_each(|r| *r = 1010.0);
+        let shallower = volume_depth(&dense, 0.5, dx, 1000.0);
+        assert!((shallower - 0.15 / 1.01).abs() < 1e-12, "{shallower}");
+        // A missing top particle lowers the highest-particle surface by a
+        // row but the volume depth by half a row (the strip is 2 columns).
+        let mut gap = f.clone();
+        let top = (0..gap.x.len())
+            .filter(|&i| (gap.x[i] - 0.505).abs() < 1e-9)
+            .max_by(|&a, &b| gap.y[a].total_cmp(&gap.y[b]))
+            .unwrap();
+        for c in [&mut gap.x, &mut gap.y, &mut gap.u, &mut gap.v, &mut gap.p, &mut gap.rho] {
+            c.remove(top);
+        }
+        assert!((surface(&gap, 0.505, dx).unwrap() - 0.14).abs() < 1e-9);
+        assert!((volume_depth(&gap, 0.5, dx, 1000.0) - 0.145).abs() < 1e-12);
     }
 }
