@@ -12,13 +12,23 @@
 //! the default gamma_0 = 0.1 leaves the interior (gamma below 0.05 on a
 //! disordered set) undamped and cuts l by a factor 100-1000 in the surface
 //! rows.
+//!
+//! The coefficient: Prandtl's mixing length has c_mu = 1, which in the log
+//! layer (l = kappa y, du/dy = u_* / (kappa y)) gives the log law's eddy
+//! viscosity nu_T = kappa u_* y and the wall's shear stress u_*^2. The paper
+//! prints c_mu = 0.09 (k-epsilon's constant) in Eq. 3, which carries a ninth
+//! of that stress; on the held classical jump it left the wall jet
+//! undecayed 1 m past the toe (momentum coefficient 1.14 at 0.0135 m, the
+//! depth 2.9 % under Belanger; 1.008 and 0.7 % with c_mu = 1), so
+//! [`MixingLength::prandtl`] is the default and [`MixingLength::paper`]
+//! the printed form (cases/README.md, "Session 13").
 
 use crate::math::Real;
 
 /// Parameters of the model.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MixingLength {
-    /// c_mu [-] (paper: 0.09).
+    /// c_mu [-] (Prandtl: 1; the paper prints 0.09).
     pub c_mu: Real,
     /// von Karman constant kappa [-] (0.41).
     pub kappa: Real,
@@ -29,13 +39,21 @@ pub struct MixingLength {
 }
 
 impl MixingLength {
-    /// The paper's constants with a given cut-off.
-    pub fn paper(l_max: Real) -> Self {
+    /// Prandtl's mixing length (c_mu = 1) with a given cut-off.
+    pub fn prandtl(l_max: Real) -> Self {
         Self {
-            c_mu: 0.09,
+            c_mu: 1.0,
             kappa: 0.41,
             l_max,
             surface_threshold: 0.1,
+        }
+    }
+
+    /// The constants as the paper prints them (c_mu = 0.09) with a given cut-off.
+    pub fn paper(l_max: Real) -> Self {
+        Self {
+            c_mu: 0.09,
+            ..Self::prandtl(l_max)
         }
     }
 
@@ -75,5 +93,21 @@ mod tests {
         assert!((nu - 0.09 * (0.41f64 * 0.05).powi(2) * 10.0).abs() < 1e-15);
         // The free-surface row (gamma ~ 0.6) is damped by more than 100.
         assert!(m.surface_damping(0.6) < 1e-2);
+    }
+
+    #[test]
+    fn prandtl_coefficient_gives_the_log_law_stress() {
+        // Log layer: du/dy = u_* / (kappa y); the eddy viscosity must be
+        // kappa u_* y and carry the wall's stress u_*^2 at every height below
+        // the cut-off. The printed c_mu = 0.09 carries 9 % of it.
+        let (prandtl, paper) = (MixingLength::prandtl(1.0), MixingLength::paper(1.0));
+        let u_star = 0.05;
+        for y in [0.001, 0.01, 0.1] {
+            let shear = u_star / (0.41 * y);
+            let nu = prandtl.eddy_viscosity(y, 0.0, shear);
+            assert!((nu - 0.41 * u_star * y).abs() < 1e-12 * nu, "y = {y}: nu_T {nu}");
+            assert!((nu * shear - u_star * u_star).abs() < 1e-12);
+            assert!((paper.eddy_viscosity(y, 0.0, shear) * shear / (u_star * u_star) - 0.09).abs() < 1e-12);
+        }
     }
 }

@@ -44,14 +44,14 @@ fn shear_scene(turbulence: Turbulence) -> Scene {
 }
 
 #[test]
-fn mixing_length_gives_c_mu_kappa_y_squared_times_shear_and_falls_at_the_surface() {
-    let model = MixingLength::paper(1.0);
+fn mixing_length_gives_kappa_y_squared_times_shear_and_falls_at_the_surface() {
+    let model = MixingLength::prandtl(1.0);
     let sim = Simulation::new(shear_scene(Turbulence::MixingLength(model))).unwrap();
     let p = sim.particles();
     let (mut interior, mut surface) = (0, 0);
     for i in 0..p.n_real {
         let y = p.pos[i].y;
-        let exact = 0.09 * (0.41 * y).powi(2) * SHEAR;
+        let exact = (0.41 * y).powi(2) * SHEAR;
         if y < DEPTH - 3.0 * DX {
             // Full support (the bed's ghosts complete it): the renormalised
             // gradient of the linear field is exact, so nu_T is analytic.

@@ -254,8 +254,11 @@ impl Default for RelaxationSection {
 pub struct TurbulenceSection {
     /// `none`, `mixing_length` or `k_epsilon`.
     pub model: TurbulenceModel,
-    /// c_mu [-].
-    pub c_mu: f64,
+    /// c_mu [-]; absent: the model's own (k-epsilon 0.09, Launder and
+    /// Spalding; mixing length 1, Prandtl's, where the paper prints 0.09:
+    /// `sph_core::MixingLength`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub c_mu: Option<f64>,
     /// von Karman constant [-] (mixing length).
     pub kappa: f64,
     /// Mixing-length cut-off l_max [m]; absent: half the tailwater depth
@@ -273,7 +276,7 @@ impl Default for TurbulenceSection {
     fn default() -> Self {
         Self {
             model: TurbulenceModel::None,
-            c_mu: 0.09,
+            c_mu: None,
             kappa: 0.41,
             l_max: None,
             surface_threshold: 0.1,
@@ -834,10 +837,11 @@ fn check_case(case: &Case, file: &str) -> Result<(), CaseError> {
     }
     let t = &case.turbulence;
     if t.model != TurbulenceModel::None {
-        for (key, v) in [("turbulence.c_mu", t.c_mu), ("turbulence.kappa", t.kappa)] {
-            if !is_positive(v) {
-                return invalid(key, v, "must be positive");
-            }
+        if let Some(c) = t.c_mu.filter(|c| !is_positive(*c)) {
+            return invalid("turbulence.c_mu", c, "must be positive");
+        }
+        if !is_positive(t.kappa) {
+            return invalid("turbulence.kappa", t.kappa, "must be positive");
         }
         if let Some(l) = t.l_max {
             if !is_positive(l) {

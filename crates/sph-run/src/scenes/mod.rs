@@ -223,17 +223,19 @@ fn turbulence(case: &Case, channel: Option<&ChannelGeometry>, reference_length: 
             let l_max = t
                 .l_max
                 .unwrap_or_else(|| 0.5 * channel.map_or(reference_length, |c| c.yt));
+            let prandtl = MixingLength::prandtl(l_max);
             Some(Turbulence::MixingLength(MixingLength {
-                c_mu: t.c_mu,
+                c_mu: t.c_mu.unwrap_or(prandtl.c_mu),
                 kappa: t.kappa,
-                l_max,
                 surface_threshold: t.surface_threshold,
+                ..prandtl
             }))
         }
         TurbulenceModel::KEpsilon => {
+            let standard = KEpsilon::default();
             let model = KEpsilon {
-                c_mu: t.c_mu,
-                ..KEpsilon::default()
+                c_mu: t.c_mu.unwrap_or(standard.c_mu),
+                ..standard
             };
             let (speed, depth) = channel.map_or((1.0, reference_length), |c| (c.v1, c.y1));
             let (k_in, eps_in) = model.stream_values(speed, t.intensity, t.length_scale * depth);
