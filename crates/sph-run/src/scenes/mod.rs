@@ -256,3 +256,38 @@ pub fn open_tank(x0: f64, x1: f64, height: f64, slip: Slip) -> Wall {
         slip,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::case::load_case;
+    use std::path::Path;
+
+    fn closure(file: &str, set: &[&str]) -> Option<Turbulence> {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../cases").join(file);
+        let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+        build_scene(&load_case(&path, &set).unwrap()).scene.turbulence
+    }
+
+    #[test]
+    fn each_closure_takes_its_own_coefficient_unless_the_case_sets_one() {
+        let c_mu = |t: Option<Turbulence>| match t {
+            Some(Turbulence::MixingLength(m)) => ("mixing length", m.c_mu),
+            Some(Turbulence::KEpsilon { model, .. }) => ("k-epsilon", model.c_mu),
+            None => ("none", f64::NAN),
+        };
+        // Prandtl's mixing length; Launder and Spalding's k-epsilon.
+        assert_eq!(c_mu(closure("T1.toml", &[])), ("mixing length", 1.0));
+        assert_eq!(c_mu(closure("T1b.toml", &[])), ("k-epsilon", 0.09));
+        // The paper's printed form on request.
+        assert_eq!(
+            c_mu(closure("T1.toml", &["turbulence.c_mu=0.09"])),
+            ("mixing length", 0.09)
+        );
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../cases/T1.toml");
+        let e = load_case(&path, &["turbulence.c_mu=-1".to_string()])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("T1.toml") && e.contains("turbulence.c_mu"), "{e}");
+    }
+}
