@@ -263,10 +263,14 @@ mod tests {
     use crate::case::load_case;
     use std::path::Path;
 
-    fn closure(file: &str, set: &[&str]) -> Option<Turbulence> {
+    fn case(file: &str, set: &[&str]) -> Result<Case, crate::case::CaseError> {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../cases").join(file);
         let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
-        build_scene(&load_case(&path, &set).unwrap()).scene.turbulence
+        load_case(&path, &set)
+    }
+
+    fn closure(file: &str, set: &[&str]) -> Option<Turbulence> {
+        build_scene(&case(file, set).unwrap()).scene.turbulence
     }
 
     #[test]
@@ -284,10 +288,7 @@ mod tests {
             c_mu(closure("T1.toml", &["turbulence.c_mu=0.09"])),
             ("mixing length", 0.09)
         );
-        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../cases/T1.toml");
-        let e = load_case(&path, &["turbulence.c_mu=-1".to_string()])
-            .unwrap_err()
-            .to_string();
+        let e = case("T1.toml", &["turbulence.c_mu=-1"]).unwrap_err().to_string();
         assert!(e.contains("T1.toml") && e.contains("turbulence.c_mu"), "{e}");
     }
 }
