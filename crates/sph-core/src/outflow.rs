@@ -96,14 +96,18 @@ pub struct Tailgate {
     pub ramp: Option<TailgateRamp>,
 }
 
-/// The start of a raised tailgate: the target is `from` x yt at t = 0 and
-/// rises linearly to yt at t = `time`.
+/// The start of a raised tailgate: the target is `from` x yt from t = 0 to
+/// t = `hold` and rises linearly to yt at t = `time`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TailgateRamp {
     /// Starting fraction of the target depth (0 < from <= 1).
     pub from: Real,
     /// Time at which the target reaches yt [s].
     pub time: Real,
+    /// Time the gate stays at `from` before it rises (0 <= hold < time) [s]:
+    /// the channel fills and the jump settles at the low tailwater first, so
+    /// that the rise moves a settled jump, slowly.
+    pub hold: Real,
 }
 
 /// The controller's state (part of a checkpoint).
@@ -174,7 +178,7 @@ impl Tailgate {
     /// The ramp's fraction of the full head and target at `time` [s].
     fn ramp_fraction(&self, time: Real) -> Real {
         match self.ramp {
-            Some(r) if time < r.time => r.from + (1.0 - r.from) * (time / r.time).max(0.0),
+            Some(r) if time < r.time => r.from + (1.0 - r.from) * ((time - r.hold) / (r.time - r.hold)).max(0.0),
             _ => 1.0,
         }
     }
@@ -346,7 +350,11 @@ mod tests {
     #[test]
     fn a_ramped_gate_raises_the_head_to_yt_and_engages_after_the_ramp() {
         let g = Tailgate {
-            ramp: Some(TailgateRamp { from: 0.8, time: 20.0 }),
+            ramp: Some(TailgateRamp {
+                from: 0.8,
+                time: 20.0,
+                hold: 0.0,
+            }),
             ..gate()
         };
         assert!((g.target_at(0.0) - 0.128).abs() < 1e-12);
@@ -372,6 +380,32 @@ mod tests {
         assert_eq!(state.filtered, Some(0.16));
         g.update(&mut state, &mut out, 0.165, 0.165, 22.0);
         assert!((out.depth - (0.16 - 0.005 / 5.0)).abs() < 1e-12, "{}", out.depth);
+    }
+
+    /// A held ramp stays at its start until `hold`, then rises linearly to
+    /// yt at `time`; and the controller still waits for the ramp's end.
+    #[test]
+    fn a_held_ramp_waits_at_its_start_then_rises_to_yt() {
+        let g = Tailgate {
+            ramp: Some(TailgateRamp {
+                from: 0.85,
+                time: 100.0,
+                hold: 40.0,
+            }),
+            ..gate()
+        };
+        for t in [0.0, 20.0, 40.0] {
+            assert!((g.target_at(t) - 0.85 * 0.16).abs() < 1e-12, "{t}");
+            assert!((g.head_at(t) - 0.85 * 0.16).abs() < 1e-12, "{t}");
+        }
+        assert!((g.target_at(70.0) - 0.925 * 0.16).abs() < 1e-12);
+        assert_eq!(g.target_at(100.0), 0.16);
+        let mut out = gated_buffer(g, 0.136, 0.5);
+        let mut state = TailgateState::default();
+        // The station at the held target at 50 s: the ramp is not over.
+        g.update(&mut state, &mut out, 0.14, 0.14, 50.0);
+        assert_eq!(state.filtered, None);
+        assert!((out.depth - (0.85 + 0.15 * 10.0 / 60.0) * 0.16).abs() < 1e-12);
     }
 
     /// A gate that holds a jump's toe: its window reads the mean of y1 and

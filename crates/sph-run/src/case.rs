@@ -413,6 +413,10 @@ pub enum SceneSection {
         /// Starting fraction of yt of the ramp.
         #[serde(default = "default_tailgate_ramp_from")]
         tailgate_ramp_from: f64,
+        /// Hold the ramp at its start for this long before it rises [s]
+        /// (left out of the case text when 0, so older checkpoints still match).
+        #[serde(default, skip_serializing_if = "is_zero")]
+        tailgate_ramp_hold: f64,
         /// Half-width of the tailgate's measuring window [m].
         #[serde(
             default = "default_tailgate_window",
@@ -453,6 +457,10 @@ fn default_tailgate_ramp_from() -> f64 {
 
 fn default_tailgate_window() -> f64 {
     0.05
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
 }
 
 fn is_default_tailgate_window(w: &f64) -> bool {
@@ -714,6 +722,7 @@ fn check_case(case: &Case, file: &str) -> Result<(), CaseError> {
         tailgate_response,
         tailgate_ramp,
         tailgate_ramp_from,
+        tailgate_ramp_hold,
         tailgate_window,
         tailgate_setpoint,
         tailgate_gain,
@@ -815,6 +824,16 @@ fn check_case(case: &Case, file: &str) -> Result<(), CaseError> {
                 "scene.tailgate_ramp_from",
                 *tailgate_ramp_from,
                 "must lie in (1/1.5, 1], the tailgate's range",
+            );
+        }
+        if !(*tailgate_ramp_hold >= 0.0 && tailgate_ramp_hold.is_finite()) {
+            return invalid("scene.tailgate_ramp_hold", *tailgate_ramp_hold, "must not be negative");
+        }
+        if *tailgate_ramp_hold > 0.0 && tailgate_ramp_hold >= tailgate_ramp {
+            return invalid(
+                "scene.tailgate_ramp_hold",
+                *tailgate_ramp_hold,
+                "must end before the ramp does (scene.tailgate_ramp)",
             );
         }
         let froude = inflow_velocity / (case.fluid.gravity[1].abs() * inflow_depth).sqrt();
@@ -982,6 +1001,26 @@ mod tests {
             !plain.contains("tailgate_window") && !plain.contains("tailgate_setpoint"),
             "{plain}"
         );
+    }
+
+    #[test]
+    fn a_held_ramp_is_checked_and_stays_out_of_the_case_text_when_off() {
+        let t6 = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../cases/T6.toml")).unwrap();
+        let parse = |set: &[&str]| {
+            let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+            parse_case(&t6, "T6.toml", "T6", &set)
+        };
+        let plain = toml::to_string(&parse(&[]).unwrap()).unwrap();
+        assert!(!plain.contains("tailgate_ramp_hold"), "{plain}");
+        let held = parse(&["scene.tailgate_ramp_hold=40", "scene.tailgate_ramp=100"]).unwrap();
+        assert!(toml::to_string(&held).unwrap().contains("tailgate_ramp_hold = 40"));
+        for bad in [
+            ["scene.tailgate_ramp_hold=20", "scene.tailgate_ramp=20"],
+            ["scene.tailgate_ramp_hold=-1", "scene.tailgate_ramp=20"],
+        ] {
+            let e = parse(&bad).unwrap_err().to_string();
+            assert!(e.contains("T6.toml") && e.contains("scene.tailgate_ramp_hold"), "{e}");
+        }
     }
 
     #[test]

@@ -128,6 +128,7 @@ pub fn build_scene(case: &Case) -> BuiltScene {
             tailgate_measure,
             tailgate_ramp,
             tailgate_ramp_from,
+            tailgate_ramp_hold,
             tailgate_window,
             tailgate_setpoint,
             tailgate_gain,
@@ -156,6 +157,7 @@ pub fn build_scene(case: &Case) -> BuiltScene {
                     ramp: (*tailgate_ramp > 0.0).then_some(TailgateRamp {
                         from: *tailgate_ramp_from,
                         time: *tailgate_ramp,
+                        hold: *tailgate_ramp_hold,
                     }),
                     window: *tailgate_window,
                     setpoint: *tailgate_setpoint,
