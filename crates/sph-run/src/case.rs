@@ -892,6 +892,15 @@ fn check_case(case: &Case, file: &str) -> Result<(), CaseError> {
     Ok(())
 }
 
+/// A case file of the repository's `cases/` loaded with overrides, for the
+/// tests of this crate (errors name the file, as for a user's case).
+#[cfg(test)]
+pub(crate) fn load_repo_case(file: &str, overrides: &[&str]) -> Result<Case, CaseError> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../cases").join(file);
+    let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    load_case(&path, &overrides)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -955,36 +964,24 @@ mod tests {
     fn a_switch_left_off_is_not_in_the_checkpointed_case_text() {
         // The checkpoint digest is that of the serialised case: a key added
         // later and left off must not change it (T1-dx005's 27 s checkpoint).
-        let t5 = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../cases/T5.toml")).unwrap();
-        let off = toml::to_string(&parse_case(&t5, "T5.toml", "T5", &[]).unwrap()).unwrap();
+        let off = toml::to_string(&load_repo_case("T5.toml", &[]).unwrap()).unwrap();
         assert!(!off.contains("inflow_at_drop"), "{off}");
-        let on = [
-            "scene.inflow_at_drop=true".to_string(),
-            "scene.bed=\"wall_function\"".to_string(),
-        ];
-        let on = toml::to_string(&parse_case(&t5, "T5.toml", "T5", &on).unwrap()).unwrap();
+        let on = ["scene.inflow_at_drop=true", "scene.bed=\"wall_function\""];
+        let on = toml::to_string(&load_repo_case("T5.toml", &on).unwrap()).unwrap();
         assert!(on.contains("inflow_at_drop = true"), "{on}");
     }
 
     #[test]
     fn a_toe_holding_tailgate_is_checked() {
-        let text = std::fs::read_to_string(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../cases/validation/classical_jump.toml"
-        ))
-        .unwrap();
         let hold = |extra: &[&str]| {
-            let mut set: Vec<String> = [
+            let mut set = vec![
                 "scene.tailgate_measure=\"depth\"",
                 "scene.tailgate_window=0.25",
                 "scene.tailgate_setpoint=0.0908",
                 "scene.tailgate_station=1.45",
-            ]
-            .iter()
-            .map(|s| s.to_string())
-            .collect();
-            set.extend(extra.iter().map(|s| s.to_string()));
-            parse_case(&text, "classical_jump.toml", "classical_jump", &set)
+            ];
+            set.extend_from_slice(extra);
+            load_repo_case("validation/classical_jump.toml", &set)
         };
         assert!(hold(&[]).is_ok());
         let e = hold(&["scene.tailgate_ramp=20"]).unwrap_err().to_string();
@@ -995,8 +992,7 @@ mod tests {
         let e = hold(&["scene.tailgate_window=1.6"]).unwrap_err().to_string();
         assert!(e.contains("scene.tailgate_window"), "{e}");
         // Off, the new keys stay out of the case text (the checkpoint digest).
-        let t1 = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../cases/T1.toml")).unwrap();
-        let plain = toml::to_string(&parse_case(&t1, "T1.toml", "T1", &[]).unwrap()).unwrap();
+        let plain = toml::to_string(&load_repo_case("T1.toml", &[]).unwrap()).unwrap();
         assert!(
             !plain.contains("tailgate_window") && !plain.contains("tailgate_setpoint"),
             "{plain}"
@@ -1005,11 +1001,7 @@ mod tests {
 
     #[test]
     fn a_held_ramp_is_checked_and_stays_out_of_the_case_text_when_off() {
-        let t6 = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../cases/T6.toml")).unwrap();
-        let parse = |set: &[&str]| {
-            let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
-            parse_case(&t6, "T6.toml", "T6", &set)
-        };
+        let parse = |set: &[&str]| load_repo_case("T6.toml", set);
         let plain = toml::to_string(&parse(&[]).unwrap()).unwrap();
         assert!(!plain.contains("tailgate_ramp_hold"), "{plain}");
         let held = parse(&["scene.tailgate_ramp_hold=40", "scene.tailgate_ramp=100"]).unwrap();
@@ -1025,23 +1017,19 @@ mod tests {
 
     #[test]
     fn the_flow_at_the_drop_needs_bed_friction() {
-        let t5 = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../cases/T5.toml")).unwrap();
-        let e = parse_case(&t5, "T5.toml", "T5", &["scene.inflow_at_drop=true".into()])
+        let e = load_repo_case("T5.toml", &["scene.inflow_at_drop=true"])
             .unwrap_err()
             .to_string();
         assert!(
             e.contains("T5.toml") && e.contains("scene.inflow_at_drop") && e.contains("wall_function"),
             "{e}"
         );
-        let ok = [
-            "scene.inflow_at_drop=true".to_string(),
-            "scene.bed=\"wall_function\"".to_string(),
-        ];
-        assert!(parse_case(&t5, "T5.toml", "T5", &ok).is_ok());
+        let ok = ["scene.inflow_at_drop=true", "scene.bed=\"wall_function\""];
+        assert!(load_repo_case("T5.toml", &ok).is_ok());
         // At 0.0155 m the 0.0319 m stream at the drop (2.06 spacings) needs
         // a layer of about 0.0309 m 0.5 m upstream: under two spacings.
-        let coarse = [ok[0].clone(), ok[1].clone(), "particles.spacing=0.0155".to_string()];
-        let e = parse_case(&t5, "T5.toml", "T5", &coarse).unwrap_err().to_string();
+        let coarse = [ok[0], ok[1], "particles.spacing=0.0155"];
+        let e = load_repo_case("T5.toml", &coarse).unwrap_err().to_string();
         assert!(e.contains("inflow layer") && e.contains("2 particle spacings"), "{e}");
     }
 }

@@ -262,17 +262,10 @@ pub fn open_tank(x0: f64, x1: f64, height: f64, slip: Slip) -> Wall {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::case::load_case;
-    use std::path::Path;
-
-    fn case(file: &str, set: &[&str]) -> Result<Case, crate::case::CaseError> {
-        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../cases").join(file);
-        let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
-        load_case(&path, &set)
-    }
+    use crate::case::load_repo_case;
 
     fn closure(file: &str, set: &[&str]) -> Option<Turbulence> {
-        build_scene(&case(file, set).unwrap()).scene.turbulence
+        build_scene(&load_repo_case(file, set).unwrap()).scene.turbulence
     }
 
     #[test]
@@ -290,7 +283,9 @@ mod tests {
             c_mu(closure("T1.toml", &["turbulence.c_mu=0.09"])),
             ("mixing length", 0.09)
         );
-        let e = case("T1.toml", &["turbulence.c_mu=-1"]).unwrap_err().to_string();
+        let e = load_repo_case("T1.toml", &["turbulence.c_mu=-1"])
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("T1.toml") && e.contains("turbulence.c_mu"), "{e}");
     }
 }
