@@ -390,6 +390,13 @@ pub enum SceneSection {
         /// that does not use it is that of the solver before the key came.)
         #[serde(default, skip_serializing_if = "std::ops::Not::not")]
         inflow_at_drop: bool,
+        /// Accept a subcritical inflow (Froude number below 1): the inflow
+        /// layer is then a velocity inlet under the sluice gate and the depth
+        /// downstream is the tailgate's, as in the backward-facing step rung.
+        /// Without it a subcritical inflow is refused as a likely mistake.
+        /// (Written only when on, as `inflow_at_drop`.)
+        #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+        subcritical_inflow: bool,
         /// Level control: the buffer head is adjusted until the depth at a
         /// station `tailgate_station` upstream of the outflow section is yt.
         #[serde(default)]
@@ -728,6 +735,7 @@ fn check_case(case: &Case, file: &str) -> Result<(), CaseError> {
         tailgate_gain,
         bed,
         inflow_at_drop,
+        subcritical_inflow,
         ..
     } = &case.scene
     {
@@ -841,11 +849,13 @@ fn check_case(case: &Case, file: &str) -> Result<(), CaseError> {
         if mach > 0.1 {
             tracing::warn!("{file}: fluid.c0 = {}: Mach number {mach:.3} above 0.1", case.fluid.c0);
         }
-        if froude <= 1.0 {
+        if froude <= 1.0 && !subcritical_inflow {
             return invalid(
                 "scene.inflow_velocity",
                 *inflow_velocity,
-                &format!("inflow Froude number {froude:.2} is not supercritical"),
+                &format!(
+                    "inflow Froude number {froude:.2} is not supercritical (scene.subcritical_inflow = true if meant)"
+                ),
             );
         }
         if let Some(xs) = step_x.filter(|_| *inflow_at_drop) {
@@ -1013,6 +1023,26 @@ mod tests {
             let e = parse(&bad).unwrap_err().to_string();
             assert!(e.contains("T6.toml") && e.contains("scene.tailgate_ramp_hold"), "{e}");
         }
+    }
+
+    #[test]
+    fn a_subcritical_inflow_needs_its_key_which_stays_out_of_the_case_text_when_off() {
+        let slow = [
+            "scene.inflow_depth=0.10",
+            "scene.inflow_velocity=0.5",
+            "scene.tailwater_depth=0.137",
+        ];
+        let e = load_repo_case("T6.toml", &slow).unwrap_err().to_string();
+        assert!(
+            e.contains("T6.toml") && e.contains("scene.inflow_velocity") && e.contains("scene.subcritical_inflow"),
+            "{e}"
+        );
+        let mut meant = slow.to_vec();
+        meant.push("scene.subcritical_inflow=true");
+        let case = load_repo_case("T6.toml", &meant).unwrap();
+        assert!(toml::to_string(&case).unwrap().contains("subcritical_inflow = true"));
+        let plain = toml::to_string(&load_repo_case("T6.toml", &[]).unwrap()).unwrap();
+        assert!(!plain.contains("subcritical_inflow"), "{plain}");
     }
 
     #[test]

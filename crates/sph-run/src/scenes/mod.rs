@@ -122,6 +122,8 @@ pub fn build_scene(case: &Case) -> BuiltScene {
             tailwater_weir,
             inflow_gate,
             inflow_at_drop,
+            // Only the case check reads it: the layer is the same either way.
+            subcritical_inflow: _,
             tailgate,
             tailgate_station,
             tailgate_response,
