@@ -4,8 +4,9 @@
 # the bed pressure's departure from the hydrostatic one under that surface, as a
 # pressure coefficient Cp = (p_bed - rho0 g eta) / (rho0 U^2 / 2) with U = V1 (the
 # stream arriving at the edge). The reattachment length x_R is where the near-bed u
-# turns from upstream to downstream for good (the first column past the drop from which
-# it stays positive for 3 spacings); printed in step heights s.
+# turns from upstream to downstream for good: the first column past the drop whose u is
+# negative and stays positive for the next 3 spacings (a later eddy does not move it; the
+# rule of `sph-run`'s `channel_metrics::reattachment_length`); printed in step heights s.
 # Usage: python3 tools/reattachment.py RUN_DIR T0 T1  (pyarrow, numpy)
 import sys, json, numpy as np, pyarrow.parquet as pq
 run = sys.argv[1]; t0 = float(sys.argv[2]); t1 = float(sys.argv[3])
@@ -36,6 +37,7 @@ xr = np.nan
 for i in range(len(centre) - 3):
     if u_near[i] < 0 and np.all(u_near[i + 1:i + 4] > 0):
         xr = centre[i] + dx / 2 - xs
+        break
 print(f'{run} {t0}-{t1} s, {len(frames)} frames: reattachment x_R = {xr:.3f} m = {xr / s:.1f} s '
       f'(s = {s} m); min Cp {np.nanmin(cp[centre < xs + 12 * s]):+.3f} within 12 s of the face')
 for i in range(0, len(centre), 2):

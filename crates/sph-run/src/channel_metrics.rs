@@ -21,6 +21,14 @@
 //!   shallower than yt by about (beta - 1) F2^2 / (1 - F2^2)), and `toe
 //!   outside` (fraction of frames whose toe is closer than 0.1 m to the
 //!   inflow section, or not found before the outflow buffer).
+//! - Submerged backward-facing step (`subcritical_inflow` over a drop):
+//!   `reattachment length [s]` (x_R / s, reported) and `reattachment vs
+//!   7 s` (|x_R / s - 7| / 7), with x_R the distance from the face to where
+//!   the near-bed u (particles within 1.5 spacings of the lower bed,
+//!   averaged over the frames after 5 s in columns one spacing wide) turns
+//!   from upstream to downstream for good ([`reattachment_length`]); 7 +- 1
+//!   step heights is the turbulent experiments' value (Eaton & Johnston
+//!   1981).
 //!
 //! The depth at a section is the water's volume in a strip of width
 //! w = 2 Sigma over w, sum(V) / w with V = m / rho = rho0 Sigma^2 / rho:
@@ -39,6 +47,40 @@ use crate::validation::Score;
 
 const SPIN_UP: f64 = 2.0;
 const AVERAGE_END: f64 = 12.0;
+/// Spin-up of the backward-facing step [s]: the bubble forms within about
+/// 5 s (its length over 5-10 s is that of 10-40 s at 0.010 m).
+const STEP_SPIN_UP: f64 = 5.0;
+/// Reattachment length of turbulent backward-facing steps [step heights]
+/// (Eaton & Johnston 1981: 4.9-8.2 in the experiments reviewed, most 7 +- 1).
+const REATTACHMENT_REFERENCE: f64 = 7.0;
+
+/// Reattachment length [m] behind a drop at `step_x` on a lower bed at
+/// y = 0: the near-bed u (particles with y < 1.5 dx), averaged over
+/// `frames` in columns of width dx from the face to `x_end`, turns from
+/// negative to positive for good at the first column whose u is negative
+/// and whose next three are positive; x_R is that column's downstream
+/// edge minus `step_x`. None if it never does.
+pub fn reattachment_length(frames: &[&Frame], step_x: f64, dx: f64, x_end: f64) -> Option<f64> {
+    let n = ((x_end - step_x) / dx).floor().max(0.0) as usize;
+    let (mut sum, mut count) = (vec![0.0; n], vec![0usize; n]);
+    for f in frames {
+        for k in 0..f.x.len() {
+            let c = (f.x[k] - step_x) / dx;
+            if f.y[k] < 1.5 * dx && c >= 0.0 && (c as usize) < n {
+                sum[c as usize] += f.u[k];
+                count[c as usize] += 1;
+            }
+        }
+    }
+    let u: Vec<f64> = sum
+        .iter()
+        .zip(&count)
+        .map(|(s, &c)| if c > 0 { s / c as f64 } else { f64::NAN })
+        .collect();
+    (0..n.saturating_sub(3))
+        .find(|&i| u[i] < 0.0 && u[i + 1..i + 4].iter().all(|&v| v > 0.0))
+        .map(|i| (i + 1) as f64 * dx)
+}
 
 fn bed_at(step_x: Option<f64>, step_height: f64, x: f64) -> f64 {
     match step_x {
@@ -167,6 +209,7 @@ pub fn score_channel(case: &Case, frames: &[Frame]) -> Result<Vec<Score>> {
         inflow_velocity: v1,
         tailwater_depth: yt,
         bed: bed_condition,
+        subcritical_inflow,
         ..
     } = &case.scene
     else {
@@ -187,7 +230,21 @@ pub fn score_channel(case: &Case, frames: &[Frame]) -> Result<Vec<Score>> {
         error,
     };
     let mut out = Vec::new();
-    if (yt - y1).abs() <= 0.01 * y1 {
+    if let (true, Some(xs)) = (*subcritical_inflow, step_x.filter(|_| *step_height > 0.0)) {
+        let settled: Vec<&Frame> = frames.iter().filter(|f| f.t >= STEP_SPIN_UP - 1e-9).collect();
+        if settled.len() < 2 {
+            bail!(
+                "{}: the run ends before the {STEP_SPIN_UP} s spin-up is over",
+                case.name
+            );
+        }
+        let steps = reattachment_length(&settled, xs, dx, x_outflow - 0.3).map_or(f64::NAN, |x| x / step_height);
+        out.push(s("reattachment length [s]", steps));
+        out.push(s(
+            "reattachment vs 7 s",
+            (steps - REATTACHMENT_REFERENCE).abs() / REATTACHMENT_REFERENCE,
+        ));
+    } else if (yt - y1).abs() <= 0.01 * y1 {
         let window: Vec<&Frame> = after.iter().copied().filter(|f| f.t <= AVERAGE_END + 1e-9).collect();
         for x0 in [0.5, 1.0] {
             let depths: Vec<f64> = window.iter().map(|f| volume_depth(f, x0, dx, rho0)).collect();
@@ -269,6 +326,41 @@ mod tests {
         assert!((up * v_up - y1 * v1).abs() < 1e-15);
         let back = friction_depth(up, v_up, nu, 0.5);
         assert!((back / y1 - 1.0).abs() < 1e-6, "{back}");
+    }
+
+    #[test]
+    fn reattachment_of_a_constructed_bubble() {
+        // A lower bed from x = 0.5 m: near-bed u = -0.1 m/s over 0.5-0.7 m
+        // (the bubble), +0.2 m/s beyond. A column that flickers downstream
+        // inside the bubble (0.55 m) does not end it, and an isolated
+        // upstream-going column further on (0.9 m, a passing eddy) does not
+        // move the reattachment: x_R = 0.20 m.
+        let dx = 0.01;
+        let mut f = layer(|_| 0.1, dx, 1.5);
+        let column = |x: f64, at: f64| x > at && x < at + dx;
+        for k in 0..f.x.len() {
+            let x = f.x[k];
+            f.u[k] = if x < 0.5 || column(x, 0.55) {
+                0.5
+            } else if x < 0.7 || column(x, 0.9) {
+                -0.1
+            } else {
+                0.2
+            };
+        }
+        let xr = reattachment_length(&[&f, &f], 0.5, dx, 1.4).unwrap();
+        assert!((xr - 0.20).abs() < 1e-9, "{xr}");
+        // No reverse flow at all: no bubble.
+        let plain = layer(|_| 0.1, dx, 1.5);
+        assert_eq!(reattachment_length(&[&plain], 0.5, dx, 1.4), None);
+        // The repository's rung scores it in step heights against 7, from
+        // the frames after its 5 s spin-up.
+        let case = crate::case::load_repo_case("validation/backward_step.toml", &[]).unwrap();
+        let frames: Vec<Frame> = [4.0, 6.0, 7.0].iter().map(|&t| Frame { t, ..f.clone() }).collect();
+        let scores = score_channel(&case, &frames).unwrap();
+        let get = |m: &str| scores.iter().find(|s| s.metric == m).unwrap().error;
+        assert!((get("reattachment length [s]") - 0.20 / 0.032).abs() < 1e-9);
+        assert!((get("reattachment vs 7 s") - (7.0 - 6.25) / 7.0).abs() < 1e-9);
     }
 
     #[test]
