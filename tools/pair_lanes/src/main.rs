@@ -2,241 +2,233 @@
 //! the symmetric pair pass of T1's terms (pressure, artificial and eddy
 //! viscosity, continuity, density diffusion, moment matrix, velocity
 //! gradient, Shepard sums, support, concentration gradient) on a jittered
-//! 200 x 16 lattice at h = 1.5 spacings, three ways:
-//! - `pair`: the scalar f64 loop of `sph_core::rates` (the reference);
+//! 200 x 16 lattice at h = 1.5 spacings, four ways:
+//! - `scalar::pair`: the scalar f64 loop of `sph_core::rates` (the reference);
 //! - `pair4_full`: four neighbours in AVX2 lanes for everything, the
 //!   support test a mask, lane sums for i and a scatter per lane for j;
 //! - `pair4`: the kernel and the pair coefficients in lanes, the sums of
-//!   i and j accumulated lane by lane in scalar code;
-//! - `pair32`: the scalar loop in f32.
+//!   i and j accumulated lane by lane by the scalar loop's own code;
+//! - `scalar32::pair`: the scalar loop in f32.
 //! Run: `cd tools/pair_lanes && RUSTFLAGS="-C target-cpu=native" cargo run --release`.
-#[derive(Clone, Copy, Default)]
-#[repr(C)]
-struct D {
-    x: f64,
-    y: f64,
-    u: f64,
-    v: f64,
-    uv: f64,
-    vv: f64,
-    mass: f64,
-    vol: f64,
-    por2: f64,
-    rho: f64,
-    inv_rho: f64,
-    mu: f64,
-    id: u32,
-}
-#[derive(Clone, Copy, Default)]
-struct S {
-    ax: f64,
-    ay: f64,
-    drho: f64,
-    m: [f64; 4],
-    a: [f64; 4],
-    shx: f64,
-    shy: f64,
-    shw: f64,
-    sup: f64,
-    gcx: f64,
-    gcy: f64,
-}
-struct K {
-    inv_h: f64,
-    alpha: f64,
-    h_sq: f64,
-    support_sq: f64,
-}
+
+/// Regularisation eta^2 / h^2 of the viscous term (as `sph_core::momentum`).
 const ETA: f64 = 1e-4;
-#[inline(always)]
-fn pair(di: &D, dj: &D, k: &K, avc: f64, dc: f64, hg: f64, si: &mut S, sj: &mut S) {
-    let rx = di.x - dj.x;
-    let ry = di.y - dj.y;
-    let r_sq = rx * rx + ry * ry;
-    if r_sq >= k.support_sq {
-        return;
-    }
-    let q = r_sq.sqrt() * k.inv_h;
-    let a = 1.0 - 0.5 * q;
-    let a3 = a * a * a;
-    let w = k.alpha * a3 * a * (2.0 * q + 1.0);
-    let f = -5.0 * k.alpha * a3 * k.inv_h * k.inv_h;
-    let gx = rx * f;
-    let gy = ry * f;
-    let vx = di.u - dj.u;
-    let vy = di.v - dj.v;
-    let rho_sum = di.rho + dj.rho;
-    let den_a = r_sq + 0.01 * k.h_sq;
-    let den_v = r_sq + ETA * k.h_sq;
-    let inv = 1.0 / (den_a * den_v * rho_sum);
-    let inv_a = inv * den_v * rho_sum;
-    let inv_v = inv * den_a * rho_sum;
-    let inv_rs = inv * den_a * den_v;
-    let mut c = di.por2 + dj.por2;
-    c += -2.0 * avc * (vx * rx + vy * ry).min(0.0) * inv_a * inv_rs;
-    let mut aix = -dj.mass * c * gx;
-    let mut aiy = -dj.mass * c * gy;
-    let mut ajx = di.mass * c * gx;
-    let mut ajy = di.mass * c * gy;
-    let vvx = di.uv - dj.uv;
-    let vvy = di.vv - dj.vv;
-    let mu = (di.mu + dj.mu) * f * r_sq * inv_v;
-    aix += dj.vol * mu * di.inv_rho * vvx;
-    aiy += dj.vol * mu * di.inv_rho * vvy;
-    ajx -= di.vol * mu * dj.inv_rho * vvx;
-    ajy -= di.vol * mu * dj.inv_rho * vvy;
-    let div = vx * gx + vy * gy;
-    let rr = [f * rx * rx, f * rx * ry, f * ry * rx, f * ry * ry];
-    let dvv = [-vvx * gx, -vvx * gy, -vvy * gx, -vvy * gy];
-    let psi = (di.rho - dj.rho) - hg * ry;
-    let dd = 2.0 * dc * psi * f * r_sq * inv_a;
-    let add = |s: &mut S, ax: f64, ay: f64, mo: f64, vo: f64, sign: f64, ux: f64, uy: f64, own: bool| {
-        s.ax += ax;
-        s.ay += ay;
-        s.drho += mo * div;
-        s.drho += sign * dd * vo;
-        for l in 0..4 {
-            s.m[l] -= vo * rr[l];
-            s.a[l] += vo * dvv[l];
-        }
-        s.shx += vo * w * ux;
-        s.shy += vo * w * uy;
-        s.shw += vo * w;
-        s.gcx += sign * vo * gx;
-        s.gcy += sign * vo * gy;
-        if !own {
-            s.sup += vo * w;
+/// Artificial viscosity alpha c0 h, density diffusion delta c0 h, and the
+/// hydrostatic density gradient of the constructed state.
+const AVC: f64 = 0.009;
+const DC: f64 = 0.045;
+const HG: f64 = 0.01;
+
+/// The scalar pass in one float type: the particle record, the sums, the
+/// kernel constants, a pair's coefficients and their accumulation.
+macro_rules! scalar_pass {
+    ($module:ident, $t:ty) => {
+        mod $module {
+            #[derive(Clone, Copy, Default)]
+            #[repr(C)]
+            pub struct D {
+                pub x: $t,
+                pub y: $t,
+                pub u: $t,
+                pub v: $t,
+                pub uv: $t,
+                pub vv: $t,
+                pub mass: $t,
+                pub vol: $t,
+                pub por2: $t,
+                pub rho: $t,
+                pub inv_rho: $t,
+                pub mu: $t,
+                pub id: u32,
+            }
+
+            impl D {
+                /// From x, y, u, v, uv, vv, mass, vol, p/rho^2, rho, 1/rho, mu.
+                pub fn new(f: [f64; 12]) -> Self {
+                    let g = f.map(|v| v as $t);
+                    Self {
+                        x: g[0],
+                        y: g[1],
+                        u: g[2],
+                        v: g[3],
+                        uv: g[4],
+                        vv: g[5],
+                        mass: g[6],
+                        vol: g[7],
+                        por2: g[8],
+                        rho: g[9],
+                        inv_rho: g[10],
+                        mu: g[11],
+                        id: 0,
+                    }
+                }
+            }
+
+            #[derive(Clone, Copy, Default)]
+            pub struct S {
+                pub ax: $t,
+                pub ay: $t,
+                pub drho: $t,
+                pub m: [$t; 4],
+                pub a: [$t; 4],
+                pub shx: $t,
+                pub shy: $t,
+                pub shw: $t,
+                pub sup: $t,
+                pub gcx: $t,
+                pub gcy: $t,
+            }
+
+            pub struct K {
+                pub inv_h: $t,
+                pub alpha: $t,
+                pub h_sq: $t,
+                pub support_sq: $t,
+            }
+
+            impl K {
+                pub fn new(h: f64) -> Self {
+                    Self {
+                        inv_h: (1.0 / h) as $t,
+                        alpha: (7.0 / (4.0 * std::f64::consts::PI * h * h)) as $t,
+                        h_sq: (h * h) as $t,
+                        support_sq: (4.0 * h * h) as $t,
+                    }
+                }
+            }
+
+            /// What a pair adds, before the masses and volumes of each side.
+            #[derive(Clone, Copy, Default)]
+            pub struct Terms {
+                pub rx: $t,
+                pub ry: $t,
+                pub w: $t,
+                pub f: $t,
+                pub gx: $t,
+                pub gy: $t,
+                pub c: $t,
+                pub mu: $t,
+                pub div: $t,
+                pub dd: $t,
+                pub vvx: $t,
+                pub vvy: $t,
+            }
+
+            /// The pair's coefficients (None outside the support).
+            #[inline(always)]
+            pub fn terms(di: &D, dj: &D, k: &K) -> Option<Terms> {
+                let (avc, dc, hg, eta) = (
+                    super::AVC as $t,
+                    super::DC as $t,
+                    super::HG as $t,
+                    super::ETA as $t,
+                );
+                let rx = di.x - dj.x;
+                let ry = di.y - dj.y;
+                let r_sq = rx * rx + ry * ry;
+                if r_sq >= k.support_sq {
+                    return None;
+                }
+                let q = r_sq.sqrt() * k.inv_h;
+                let a = 1.0 - 0.5 * q;
+                let a3 = a * a * a;
+                let w = k.alpha * a3 * a * (2.0 * q + 1.0);
+                let f = -5.0 * k.alpha * a3 * k.inv_h * k.inv_h;
+                let (gx, gy) = (rx * f, ry * f);
+                let (vx, vy) = (di.u - dj.u, di.v - dj.v);
+                let rho_sum = di.rho + dj.rho;
+                let den_a = r_sq + 0.01 * k.h_sq;
+                let den_v = r_sq + eta * k.h_sq;
+                let inv = 1.0 / (den_a * den_v * rho_sum);
+                let (inv_a, inv_v, inv_rs) = (inv * den_v * rho_sum, inv * den_a * rho_sum, inv * den_a * den_v);
+                let c = di.por2 + dj.por2 - 2.0 * avc * (vx * rx + vy * ry).min(0.0) * inv_a * inv_rs;
+                let psi = (di.rho - dj.rho) - hg * ry;
+                Some(Terms {
+                    rx,
+                    ry,
+                    w,
+                    f,
+                    gx,
+                    gy,
+                    c,
+                    mu: (di.mu + dj.mu) * f * r_sq * inv_v,
+                    div: vx * gx + vy * gy,
+                    dd: 2.0 * dc * psi * f * r_sq * inv_a,
+                    vvx: di.uv - dj.uv,
+                    vvy: di.vv - dj.vv,
+                })
+            }
+
+            /// Add the pair's terms to both sides.
+            #[inline(always)]
+            pub fn accumulate(di: &D, dj: &D, t: &Terms, si: &mut S, sj: &mut S) {
+                let rr = [
+                    t.f * t.rx * t.rx,
+                    t.f * t.rx * t.ry,
+                    t.f * t.ry * t.rx,
+                    t.f * t.ry * t.ry,
+                ];
+                let dvv = [-t.vvx * t.gx, -t.vvx * t.gy, -t.vvy * t.gx, -t.vvy * t.gy];
+                // sign: +1 for i (the pair's r and grad as computed), -1 for j.
+                let add = |s: &mut S, own: &D, other: &D, sign: $t| {
+                    s.ax += -sign * other.mass * t.c * t.gx + other.vol * t.mu * own.inv_rho * sign * t.vvx;
+                    s.ay += -sign * other.mass * t.c * t.gy + other.vol * t.mu * own.inv_rho * sign * t.vvy;
+                    s.drho += other.mass * t.div;
+                    s.drho += sign * t.dd * other.vol;
+                    for m in 0..4 {
+                        s.m[m] -= other.vol * rr[m];
+                        s.a[m] += other.vol * dvv[m];
+                    }
+                    s.shx += other.vol * t.w * other.u;
+                    s.shy += other.vol * t.w * other.v;
+                    s.shw += other.vol * t.w;
+                    s.sup += other.vol * t.w;
+                    s.gcx += sign * other.vol * t.gx;
+                    s.gcy += sign * other.vol * t.gy;
+                };
+                add(si, di, dj, 1.0);
+                add(sj, dj, di, -1.0);
+            }
+
+            #[inline(always)]
+            pub fn pair(di: &D, dj: &D, k: &K, si: &mut S, sj: &mut S) {
+                if let Some(t) = terms(di, dj, k) {
+                    accumulate(di, dj, &t, si, sj);
+                }
+            }
+
+            /// One pass over the half lists.
+            pub fn pass(data: &[D], lists: &[Vec<u32>], k: &K, sums: &mut [S]) {
+                sums.iter_mut().for_each(|s| *s = S::default());
+                for i in 0..data.len() {
+                    let mut si = sums[i];
+                    for &j in &lists[i] {
+                        pair(&data[i], &data[j as usize], k, &mut si, &mut sums[j as usize]);
+                    }
+                    sums[i] = si;
+                }
+            }
         }
     };
-    add(si, aix, aiy, dj.mass, dj.vol, 1.0, dj.u, dj.v, false);
-    add(sj, ajx, ajy, di.mass, di.vol, -1.0, di.u, di.v, false);
 }
 
-#[derive(Clone, Copy, Default)]
-#[repr(C)]
-struct D32 {
-    x: f32,
-    y: f32,
-    u: f32,
-    v: f32,
-    uv: f32,
-    vv: f32,
-    mass: f32,
-    vol: f32,
-    por2: f32,
-    rho: f32,
-    inv_rho: f32,
-    mu: f32,
-    id: u32,
-}
-#[derive(Clone, Copy, Default)]
-struct S32 {
-    ax: f32,
-    ay: f32,
-    drho: f32,
-    m: [f32; 4],
-    a: [f32; 4],
-    shx: f32,
-    shy: f32,
-    shw: f32,
-    sup: f32,
-    gcx: f32,
-    gcy: f32,
-}
-struct K32 {
-    inv_h: f32,
-    alpha: f32,
-    h_sq: f32,
-    support_sq: f32,
-}
-const ETA32: f32 = 1e-4;
-#[inline(always)]
-fn pair32(di: &D32, dj: &D32, k: &K32, avc: f32, dc: f32, hg: f32, si: &mut S32, sj: &mut S32) {
-    let rx = di.x - dj.x;
-    let ry = di.y - dj.y;
-    let r_sq = rx * rx + ry * ry;
-    if r_sq >= k.support_sq {
-        return;
-    }
-    let q = r_sq.sqrt() * k.inv_h;
-    let a = 1.0 - 0.5 * q;
-    let a3 = a * a * a;
-    let w = k.alpha * a3 * a * (2.0 * q + 1.0);
-    let f = -5.0 * k.alpha * a3 * k.inv_h * k.inv_h;
-    let gx = rx * f;
-    let gy = ry * f;
-    let vx = di.u - dj.u;
-    let vy = di.v - dj.v;
-    let rho_sum = di.rho + dj.rho;
-    let den_a = r_sq + 0.01 * k.h_sq;
-    let den_v = r_sq + ETA32 * k.h_sq;
-    let inv = 1.0 / (den_a * den_v * rho_sum);
-    let inv_a = inv * den_v * rho_sum;
-    let inv_v = inv * den_a * rho_sum;
-    let inv_rs = inv * den_a * den_v;
-    let mut c = di.por2 + dj.por2;
-    c += -2.0 * avc * (vx * rx + vy * ry).min(0.0) * inv_a * inv_rs;
-    let mut aix = -dj.mass * c * gx;
-    let mut aiy = -dj.mass * c * gy;
-    let mut ajx = di.mass * c * gx;
-    let mut ajy = di.mass * c * gy;
-    let vvx = di.uv - dj.uv;
-    let vvy = di.vv - dj.vv;
-    let mu = (di.mu + dj.mu) * f * r_sq * inv_v;
-    aix += dj.vol * mu * di.inv_rho * vvx;
-    aiy += dj.vol * mu * di.inv_rho * vvy;
-    ajx -= di.vol * mu * dj.inv_rho * vvx;
-    ajy -= di.vol * mu * dj.inv_rho * vvy;
-    let div = vx * gx + vy * gy;
-    let rr = [f * rx * rx, f * rx * ry, f * ry * rx, f * ry * ry];
-    let dvv = [-vvx * gx, -vvx * gy, -vvy * gx, -vvy * gy];
-    let psi = (di.rho - dj.rho) - hg * ry;
-    let dd = 2.0 * dc * psi * f * r_sq * inv_a;
-    let add = |s: &mut S32, ax: f32, ay: f32, mo: f32, vo: f32, sign: f32, ux: f32, uy: f32, own: bool| {
-        s.ax += ax;
-        s.ay += ay;
-        s.drho += mo * div;
-        s.drho += sign * dd * vo;
-        for l in 0..4 {
-            s.m[l] -= vo * rr[l];
-            s.a[l] += vo * dvv[l];
-        }
-        s.shx += vo * w * ux;
-        s.shy += vo * w * uy;
-        s.shw += vo * w;
-        s.gcx += sign * vo * gx;
-        s.gcy += sign * vo * gy;
-        if !own {
-            s.sup += vo * w;
-        }
-    };
-    add(si, aix, aiy, dj.mass, dj.vol, 1.0, dj.u, dj.v, false);
-    add(sj, ajx, ajy, di.mass, di.vol, -1.0, di.u, di.v, false);
-}
+scalar_pass!(scalar, f64);
+scalar_pass!(scalar32, f32);
+
+use scalar::{Terms, D, K, S};
 
 const L: usize = 4;
 type V = [f64; L];
+
 #[inline(always)]
 fn map<F: Fn(usize) -> f64>(f: F) -> V {
-    let mut o = [0.0; L];
-    for l in 0..L {
-        o[l] = f(l);
-    }
-    o
+    std::array::from_fn(f)
 }
+
+/// The coefficients of four pairs in lanes; a lane outside the support or
+/// past the list's end has W = F = 0, which zeroes every term.
 #[inline(always)]
-fn pair4(
-    di: &D,
-    dj: [&D; L],
-    valid: [bool; L],
-    k: &K,
-    avc: f64,
-    dc: f64,
-    hg: f64,
-    si: &mut S,
-    sums: &mut [S],
-    js: [usize; L],
-) {
+fn lane_terms(di: &D, dj: [&D; L], valid: [bool; L], k: &K) -> [V; 12] {
     let rx = map(|l| di.x - dj[l].x);
     let ry = map(|l| di.y - dj[l].y);
     let r_sq = map(|l| rx[l] * rx[l] + ry[l] * ry[l]);
@@ -257,372 +249,246 @@ fn pair4(
     let inv_a = map(|l| inv[l] * den_v[l] * rho_sum[l]);
     let inv_v = map(|l| inv[l] * den_a[l] * rho_sum[l]);
     let inv_rs = map(|l| inv[l] * den_a[l] * den_v[l]);
-    let c = map(|l| di.por2 + dj[l].por2 - 2.0 * avc * (vx[l] * rx[l] + vy[l] * ry[l]).min(0.0) * inv_a[l] * inv_rs[l]);
-    let vvx = map(|l| di.uv - dj[l].uv);
-    let vvy = map(|l| di.vv - dj[l].vv);
+    let c = map(|l| di.por2 + dj[l].por2 - 2.0 * AVC * (vx[l] * rx[l] + vy[l] * ry[l]).min(0.0) * inv_a[l] * inv_rs[l]);
     let mu = map(|l| (di.mu + dj[l].mu) * f[l] * r_sq[l] * inv_v[l]);
     let div = map(|l| vx[l] * gx[l] + vy[l] * gy[l]);
-    let psi = map(|l| (di.rho - dj[l].rho) - hg * ry[l]);
-    let dd = map(|l| 2.0 * dc * psi[l] * f[l] * r_sq[l] * inv_a[l]);
-    // accumulate per lane, scalar, from the lane arrays
-    for l in 0..L {
-        if !valid[l] {
-            continue;
-        }
-        let dj = dj[l];
-        let (gx, gy, c, mu, div, dd, w, f, rx, ry, vvx, vvy) = (
-            gx[l], gy[l], c[l], mu[l], div[l], dd[l], w[l], f[l], rx[l], ry[l], vvx[l], vvy[l],
-        );
-        let rr = [f * rx * rx, f * rx * ry, f * ry * rx, f * ry * ry];
-        let dvv = [-vvx * gx, -vvx * gy, -vvy * gx, -vvy * gy];
-        let s = &mut *si;
-        s.ax += -dj.mass * c * gx + dj.vol * mu * di.inv_rho * vvx;
-        s.ay += -dj.mass * c * gy + dj.vol * mu * di.inv_rho * vvy;
-        s.drho += dj.mass * div + dd * dj.vol;
-        for m in 0..4 {
-            s.m[m] -= dj.vol * rr[m];
-            s.a[m] += dj.vol * dvv[m];
-        }
-        s.shx += dj.vol * w * dj.u;
-        s.shy += dj.vol * w * dj.v;
-        s.shw += dj.vol * w;
-        s.sup += dj.vol * w;
-        s.gcx += dj.vol * gx;
-        s.gcy += dj.vol * gy;
-        let s = &mut sums[js[l]];
-        s.ax += di.mass * c * gx - di.vol * mu * dj.inv_rho * vvx;
-        s.ay += di.mass * c * gy - di.vol * mu * dj.inv_rho * vvy;
-        s.drho += di.mass * div - dd * di.vol;
-        for m in 0..4 {
-            s.m[m] -= di.vol * rr[m];
-            s.a[m] += di.vol * dvv[m];
-        }
-        s.shx += di.vol * w * di.u;
-        s.shy += di.vol * w * di.v;
-        s.shw += di.vol * w;
-        s.sup += di.vol * w;
-        s.gcx -= di.vol * gx;
-        s.gcy -= di.vol * gy;
+    let dd = map(|l| 2.0 * DC * ((di.rho - dj[l].rho) - HG * ry[l]) * f[l] * r_sq[l] * inv_a[l]);
+    let vvx = map(|l| di.uv - dj[l].uv);
+    let vvy = map(|l| di.vv - dj[l].vv);
+    [rx, ry, w, f, gx, gy, c, mu, div, dd, vvx, vvy]
+}
+
+/// Lane l's terms out of the lane arrays.
+#[inline(always)]
+fn lane(t: &[V; 12], l: usize) -> Terms {
+    let [rx, ry, w, f, gx, gy, c, mu, div, dd, vvx, vvy] = t.map(|v| v[l]);
+    Terms {
+        rx,
+        ry,
+        w,
+        f,
+        gx,
+        gy,
+        c,
+        mu,
+        div,
+        dd,
+        vvx,
+        vvy,
     }
 }
 
+/// Coefficients in lanes, sums by the scalar loop's `accumulate`.
+#[inline(always)]
+fn pair4(di: &D, dj: [&D; L], valid: [bool; L], k: &K, si: &mut S, sums: &mut [S], js: [usize; L]) {
+    let t = lane_terms(di, dj, valid, k);
+    for l in (0..L).filter(|&l| valid[l]) {
+        scalar::accumulate(di, dj[l], &lane(&t, l), si, &mut sums[js[l]]);
+    }
+}
+
+/// Everything in lanes: 17 lane sums for i, and j's 17 contributions
+/// computed in lanes and scattered lane by lane.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn pair4_full(
-    di: &D,
-    dj: [&D; L],
-    valid: [bool; L],
-    k: &K,
-    avc: f64,
-    dc: f64,
-    hg: f64,
-    si: &mut [V; 17],
-    sums: &mut [S],
-    js: [usize; L],
-) {
-    let rx = map(|l| di.x - dj[l].x);
-    let ry = map(|l| di.y - dj[l].y);
-    let r_sq = map(|l| rx[l] * rx[l] + ry[l] * ry[l]);
-    let inside = map(|l| if valid[l] && r_sq[l] < k.support_sq { 1.0 } else { 0.0 });
-    let q = map(|l| r_sq[l].sqrt() * k.inv_h);
-    let a = map(|l| 1.0 - 0.5 * q[l]);
-    let a3 = map(|l| a[l] * a[l] * a[l]);
-    let w = map(|l| inside[l] * k.alpha * a3[l] * a[l] * (2.0 * q[l] + 1.0));
-    let f = map(|l| inside[l] * -5.0 * k.alpha * a3[l] * k.inv_h * k.inv_h);
-    let gx = map(|l| rx[l] * f[l]);
-    let gy = map(|l| ry[l] * f[l]);
-    let vx = map(|l| di.u - dj[l].u);
-    let vy = map(|l| di.v - dj[l].v);
-    let rho_sum = map(|l| di.rho + dj[l].rho);
-    let den_a = map(|l| r_sq[l] + 0.01 * k.h_sq);
-    let den_v = map(|l| r_sq[l] + ETA * k.h_sq);
-    let inv = map(|l| 1.0 / (den_a[l] * den_v[l] * rho_sum[l]));
-    let inv_a = map(|l| inv[l] * den_v[l] * rho_sum[l]);
-    let inv_v = map(|l| inv[l] * den_a[l] * rho_sum[l]);
-    let inv_rs = map(|l| inv[l] * den_a[l] * den_v[l]);
-    let c = map(|l| di.por2 + dj[l].por2 - 2.0 * avc * (vx[l] * rx[l] + vy[l] * ry[l]).min(0.0) * inv_a[l] * inv_rs[l]);
-    let vvx = map(|l| di.uv - dj[l].uv);
-    let vvy = map(|l| di.vv - dj[l].vv);
-    let mu = map(|l| (di.mu + dj[l].mu) * f[l] * r_sq[l] * inv_v[l]);
-    let div = map(|l| vx[l] * gx[l] + vy[l] * gy[l]);
-    let psi = map(|l| (di.rho - dj[l].rho) - hg * ry[l]);
-    let dd = map(|l| 2.0 * dc * psi[l] * f[l] * r_sq[l] * inv_a[l]);
-    let mj = map(|l| dj[l].mass);
-    let vj = map(|l| dj[l].vol);
-    let ci: [V; 17] = [
-        map(|l| -mj[l] * c[l] * gx[l] + vj[l] * mu[l] * di.inv_rho * vvx[l]),
-        map(|l| -mj[l] * c[l] * gy[l] + vj[l] * mu[l] * di.inv_rho * vvy[l]),
-        map(|l| mj[l] * div[l] + dd[l] * vj[l]),
-        map(|l| -vj[l] * f[l] * rx[l] * rx[l]),
-        map(|l| -vj[l] * f[l] * rx[l] * ry[l]),
-        map(|l| -vj[l] * f[l] * ry[l] * rx[l]),
-        map(|l| -vj[l] * f[l] * ry[l] * ry[l]),
-        map(|l| -vj[l] * vvx[l] * gx[l]),
-        map(|l| -vj[l] * vvx[l] * gy[l]),
-        map(|l| -vj[l] * vvy[l] * gx[l]),
-        map(|l| -vj[l] * vvy[l] * gy[l]),
-        map(|l| vj[l] * w[l] * dj[l].u),
-        map(|l| vj[l] * w[l] * dj[l].v),
-        map(|l| vj[l] * w[l]),
-        map(|l| vj[l] * w[l]),
-        map(|l| vj[l] * gx[l]),
-        map(|l| vj[l] * gy[l]),
-    ];
+fn pair4_full(di: &D, dj: [&D; L], valid: [bool; L], k: &K, si: &mut [V; 17], sums: &mut [S], js: [usize; L]) {
+    let [rx, ry, w, f, gx, gy, c, mu, div, dd, vvx, vvy] = lane_terms(di, dj, valid, k);
+    // Side "own" sees "other" with the sign of the pair's r (i: +1, j: -1),
+    // from lanes of own 1/rho and the other's mass, volume and velocity.
+    let side = |sign: f64, inv_rho: V, m: V, vo: V, uo: V, vvo: V| -> [V; 17] {
+        [
+            map(|l| -sign * m[l] * c[l] * gx[l] + vo[l] * mu[l] * inv_rho[l] * sign * vvx[l]),
+            map(|l| -sign * m[l] * c[l] * gy[l] + vo[l] * mu[l] * inv_rho[l] * sign * vvy[l]),
+            map(|l| m[l] * div[l] + sign * dd[l] * vo[l]),
+            map(|l| -vo[l] * f[l] * rx[l] * rx[l]),
+            map(|l| -vo[l] * f[l] * rx[l] * ry[l]),
+            map(|l| -vo[l] * f[l] * ry[l] * rx[l]),
+            map(|l| -vo[l] * f[l] * ry[l] * ry[l]),
+            map(|l| -vo[l] * vvx[l] * gx[l]),
+            map(|l| -vo[l] * vvx[l] * gy[l]),
+            map(|l| -vo[l] * vvy[l] * gx[l]),
+            map(|l| -vo[l] * vvy[l] * gy[l]),
+            map(|l| vo[l] * w[l] * uo[l]),
+            map(|l| vo[l] * w[l] * vvo[l]),
+            map(|l| vo[l] * w[l]),
+            map(|l| vo[l] * w[l]),
+            map(|l| sign * vo[l] * gx[l]),
+            map(|l| sign * vo[l] * gy[l]),
+        ]
+    };
+    let of_j = |field: fn(&D) -> f64| map(|l| field(dj[l]));
+    let of_i = |field: fn(&D) -> f64| [field(di); L];
+    let ci = side(
+        1.0,
+        of_i(|d| d.inv_rho),
+        of_j(|d| d.mass),
+        of_j(|d| d.vol),
+        of_j(|d| d.u),
+        of_j(|d| d.v),
+    );
     for r in 0..17 {
         for l in 0..L {
             si[r][l] += ci[r][l];
         }
     }
-    let cj: [V; 17] = [
-        map(|l| di.mass * c[l] * gx[l] - di.vol * mu[l] * dj[l].inv_rho * vvx[l]),
-        map(|l| di.mass * c[l] * gy[l] - di.vol * mu[l] * dj[l].inv_rho * vvy[l]),
-        map(|l| di.mass * div[l] - dd[l] * di.vol),
-        map(|l| -di.vol * f[l] * rx[l] * rx[l]),
-        map(|l| -di.vol * f[l] * rx[l] * ry[l]),
-        map(|l| -di.vol * f[l] * ry[l] * rx[l]),
-        map(|l| -di.vol * f[l] * ry[l] * ry[l]),
-        map(|l| -di.vol * vvx[l] * gx[l]),
-        map(|l| -di.vol * vvx[l] * gy[l]),
-        map(|l| -di.vol * vvy[l] * gx[l]),
-        map(|l| -di.vol * vvy[l] * gy[l]),
-        map(|l| di.vol * w[l] * di.u),
-        map(|l| di.vol * w[l] * di.v),
-        map(|l| di.vol * w[l]),
-        map(|l| di.vol * w[l]),
-        map(|l| -di.vol * gx[l]),
-        map(|l| -di.vol * gy[l]),
-    ];
-    for l in 0..L {
-        if !valid[l] {
-            continue;
-        }
-        let s = &mut sums[js[l]];
-        s.ax += cj[0][l];
-        s.ay += cj[1][l];
-        s.drho += cj[2][l];
-        for m in 0..4 {
-            s.m[m] += cj[3 + m][l];
-            s.a[m] += cj[7 + m][l];
-        }
-        s.shx += cj[11][l];
-        s.shy += cj[12][l];
-        s.shw += cj[13][l];
-        s.sup += cj[14][l];
-        s.gcx += cj[15][l];
-        s.gcy += cj[16][l];
+    let cj = side(
+        -1.0,
+        of_j(|d| d.inv_rho),
+        of_i(|d| d.mass),
+        of_i(|d| d.vol),
+        of_i(|d| d.u),
+        of_i(|d| d.v),
+    );
+    for l in (0..L).filter(|&l| valid[l]) {
+        add_row(&mut sums[js[l]], |r| cj[r][l]);
     }
+}
+
+/// Add 17 values, in `pair4_full`'s order, to a particle's sums.
+#[inline(always)]
+fn add_row(s: &mut S, v: impl Fn(usize) -> f64) {
+    s.ax += v(0);
+    s.ay += v(1);
+    s.drho += v(2);
+    for m in 0..4 {
+        s.m[m] += v(3 + m);
+        s.a[m] += v(7 + m);
+    }
+    s.shx += v(11);
+    s.shy += v(12);
+    s.shw += v(13);
+    s.sup += v(14);
+    s.gcx += v(15);
+    s.gcy += v(16);
+}
+
+/// The list of i in chunks of four: the indices (padded with i) and which
+/// lanes are real neighbours.
+fn chunks(list: &[u32], i: usize) -> impl Iterator<Item = ([usize; L], [bool; L])> + '_ {
+    list.chunks(L).map(move |c| {
+        (
+            std::array::from_fn(|l| c.get(l).map_or(i, |&j| j as usize)),
+            std::array::from_fn(|l| l < c.len()),
+        )
+    })
+}
+
+/// Seconds per call of `pass`, over `reps` calls.
+fn timed(reps: usize, mut pass: impl FnMut()) -> f64 {
+    let t0 = std::time::Instant::now();
+    for _ in 0..reps {
+        pass();
+    }
+    t0.elapsed().as_secs_f64() / reps as f64
+}
+
+/// Largest |a - b| / (|a| + floor) over the particles.
+fn max_rel(a: impl Iterator<Item = f64>, b: impl Iterator<Item = f64>, floor: f64) -> f64 {
+    a.zip(b)
+        .map(|(a, b)| (a - b).abs() / (a.abs() + floor))
+        .fold(0.0, f64::max)
 }
 
 fn main() {
     let dx = 0.01;
     let h = 1.5 * dx;
-    let k = K {
-        inv_h: 1.0 / h,
-        alpha: 7.0 / (4.0 * std::f64::consts::PI * h * h),
-        h_sq: h * h,
-        support_sq: 4.0 * h * h,
-    };
     let (nx, ny) = (200usize, 16usize);
-    let mut data = Vec::new();
     let mut seed = 12345u64;
     let mut rnd = || {
         seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
         ((seed >> 33) as f64) / (1u64 << 31) as f64 - 0.5
     };
+    let mut fields = Vec::new();
     for i in 0..nx {
         for j in 0..ny {
             let x = (i as f64 + 0.5 + 0.2 * rnd()) * dx;
             let y = (j as f64 + 0.5 + 0.2 * rnd()) * dx;
-            data.push(D {
-                x,
-                y,
-                u: 1.0 + 0.1 * rnd(),
-                v: 0.1 * rnd(),
-                uv: 1.0,
-                vv: 0.0,
-                mass: 0.1,
-                vol: 1e-4,
-                por2: 1e-3 * (1.0 + rnd()),
-                rho: 1000.0 + rnd(),
-                inv_rho: 1e-3,
-                mu: 1.0,
-                id: 0,
-            });
+            let (u, v) = (1.0 + 0.1 * rnd(), 0.1 * rnd());
+            let por2 = 1e-3 * (1.0 + rnd());
+            let rho = 1000.0 + rnd();
+            fields.push([x, y, u, v, 1.0, 0.0, 0.1, 1e-4, por2, rho, 1e-3, 1.0]);
         }
     }
+    let data: Vec<D> = fields.iter().map(|f| D::new(*f)).collect();
+    let data32: Vec<scalar32::D> = fields.iter().map(|f| scalar32::D::new(*f)).collect();
     let n = data.len();
-    // half lists with skin 0.1 h... brute force within column-major order
-    let reach_r = 2.0 * h * 1.1;
-    let mut lists: Vec<Vec<u32>> = vec![Vec::new(); n];
-    for i in 0..n {
-        for j in i + 1..(i + 5 * ny).min(n) {
-            let rx = data[i].x - data[j].x;
-            let ry = data[i].y - data[j].y;
-            if rx * rx + ry * ry < reach_r * reach_r {
-                lists[i].push(j as u32);
-            }
-        }
-    }
-    let tot: usize = lists.iter().map(|l| l.len()).sum();
-    println!("n {n}, half pairs/particle {:.1}", tot as f64 / n as f64);
-    let reps = 2000;
-    let mut sums = vec![S::default(); n];
-    let t0 = std::time::Instant::now();
-    for _ in 0..reps {
-        for s in sums.iter_mut() {
-            *s = S::default();
-        }
-        for i in 0..n {
-            let mut si = sums[i];
-            for &j in &lists[i] {
-                let j = j as usize;
-                let (a, b) = sums.split_at_mut(j);
-                let _ = a;
-                pair(&data[i], &data[j], &k, 0.009, 0.045, 0.01, &mut si, &mut b[0]);
-            }
-            sums[i] = si;
-        }
-    }
-    let ts = t0.elapsed().as_secs_f64();
-    let ref_s = sums.clone();
-    let mut sums2 = vec![S::default(); n];
-    let t0 = std::time::Instant::now();
-    for _ in 0..reps {
-        for s in sums2.iter_mut() {
-            *s = S::default();
-        }
-        for i in 0..n {
-            let di = data[i];
-            let mut acc = sums2[i];
-            let lst = &lists[i];
-            let mut c = 0;
-            while c < lst.len() {
-                let mut js = [i; L];
-                let mut valid = [false; L];
-                for l in 0..L {
-                    if c + l < lst.len() {
-                        js[l] = lst[c + l] as usize;
-                        valid[l] = true;
-                    }
-                }
-                let djs: [&D; L] = std::array::from_fn(|l| &data[js[l]]);
-                pair4(&di, djs, valid, &k, 0.009, 0.045, 0.01, &mut acc, &mut sums2, js);
-                c += L;
-            }
-            sums2[i] = acc;
-        }
-    }
-    let tv = t0.elapsed().as_secs_f64();
-    let mut sums3 = vec![S::default(); n];
-    let t0 = std::time::Instant::now();
-    for _ in 0..reps {
-        for s in sums3.iter_mut() {
-            *s = S::default();
-        }
-        for i in 0..n {
-            let di = data[i];
-            let mut acc = [[0.0; L]; 17];
-            let lst = &lists[i];
-            let mut c = 0;
-            while c < lst.len() {
-                let mut js = [i; L];
-                let mut valid = [false; L];
-                for l in 0..L {
-                    if c + l < lst.len() {
-                        js[l] = lst[c + l] as usize;
-                        valid[l] = true;
-                    }
-                }
-                let djs: [&D; L] = std::array::from_fn(|l| &data[js[l]]);
-                pair4_full(&di, djs, valid, &k, 0.009, 0.045, 0.01, &mut acc, &mut sums3, js);
-                c += L;
-            }
-            let s = &mut sums3[i];
-            let r = |q: usize| acc[q].iter().sum::<f64>();
-            s.ax += r(0);
-            s.ay += r(1);
-            s.drho += r(2);
-            for m in 0..4 {
-                s.m[m] += r(3 + m);
-                s.a[m] += r(7 + m);
-            }
-            s.shx += r(11);
-            s.shy += r(12);
-            s.shw += r(13);
-            s.sup += r(14);
-            s.gcx += r(15);
-            s.gcy += r(16);
-        }
-    }
-    let tf = t0.elapsed().as_secs_f64();
-    let mut ef: f64 = 0.0;
-    for i in 0..n {
-        ef = ef.max((ref_s[i].ax - sums3[i].ax).abs() / (ref_s[i].ax.abs() + 1e-3));
-    }
-    println!(
-        "full lanes {:.1} ns/particle x{:.2} of scalar, max rel diff of ax {ef:.2e}",
-        tf / (reps * n) as f64 * 1e9,
-        ts / tf
-    );
-    let d32: Vec<D32> = data
-        .iter()
-        .map(|d| D32 {
-            x: d.x as f32,
-            y: d.y as f32,
-            u: d.u as f32,
-            v: d.v as f32,
-            uv: d.uv as f32,
-            vv: d.vv as f32,
-            mass: d.mass as f32,
-            vol: d.vol as f32,
-            por2: d.por2 as f32,
-            rho: d.rho as f32,
-            inv_rho: d.inv_rho as f32,
-            mu: d.mu as f32,
-            id: 0,
+    // Half lists in column-major order, the skin 10 % of the support radius.
+    let reach = 2.0 * h * 1.1;
+    let lists: Vec<Vec<u32>> = (0..n)
+        .map(|i| {
+            (i + 1..(i + 5 * ny).min(n))
+                .filter(|&j| (data[i].x - data[j].x).powi(2) + (data[i].y - data[j].y).powi(2) < reach * reach)
+                .map(|j| j as u32)
+                .collect()
         })
         .collect();
-    let k32 = K32 {
-        inv_h: k.inv_h as f32,
-        alpha: k.alpha as f32,
-        h_sq: k.h_sq as f32,
-        support_sq: k.support_sq as f32,
-    };
-    let mut s32 = vec![S32::default(); n];
-    let t0 = std::time::Instant::now();
-    for _ in 0..reps {
-        for s in s32.iter_mut() {
-            *s = S32::default();
-        }
+    let pairs: usize = lists.iter().map(Vec::len).sum();
+    println!("n {n}, half pairs/particle {:.1}", pairs as f64 / n as f64);
+    let (k, k32) = (K::new(h), scalar32::K::new(h));
+    let reps = 2000;
+    let ns = |t: f64| t / n as f64 * 1e9;
+
+    let mut reference = vec![S::default(); n];
+    let ts = timed(reps, || scalar::pass(&data, &lists, &k, &mut reference));
+
+    let mut kernel_lanes = vec![S::default(); n];
+    let tv = timed(reps, || {
+        kernel_lanes.iter_mut().for_each(|s| *s = S::default());
         for i in 0..n {
-            let mut si = s32[i];
-            for &j in &lists[i] {
-                let j = j as usize;
-                let (_a, b) = s32.split_at_mut(j);
-                pair32(&d32[i], &d32[j], &k32, 0.009, 0.045, 0.01, &mut si, &mut b[0]);
+            let mut si = kernel_lanes[i];
+            for (js, valid) in chunks(&lists[i], i) {
+                pair4(
+                    &data[i],
+                    js.map(|j| &data[j]),
+                    valid,
+                    &k,
+                    &mut si,
+                    &mut kernel_lanes,
+                    js,
+                );
             }
-            s32[i] = si;
+            kernel_lanes[i] = si;
         }
-    }
-    let t32 = t0.elapsed().as_secs_f64();
-    let mut e32: f64 = 0.0;
-    for i in 0..n {
-        e32 = e32.max((ref_s[i].ax - s32[i].ax as f64).abs() / (ref_s[i].ax.abs() + 1e-3));
-    }
+    });
+
+    let mut full_lanes = vec![S::default(); n];
+    let tf = timed(reps, || {
+        full_lanes.iter_mut().for_each(|s| *s = S::default());
+        for i in 0..n {
+            let mut acc = [[0.0; L]; 17];
+            for (js, valid) in chunks(&lists[i], i) {
+                pair4_full(&data[i], js.map(|j| &data[j]), valid, &k, &mut acc, &mut full_lanes, js);
+            }
+            add_row(&mut full_lanes[i], |r| acc[r].iter().sum());
+        }
+    });
+
+    let mut single = vec![scalar32::S::default(); n];
+    let t32 = timed(reps, || scalar32::pass(&data32, &lists, &k32, &mut single));
+
+    let ax = |s: &[S]| s.iter().map(|s| s.ax).collect::<Vec<_>>();
+    let r_ax = ax(&reference);
+    let e_full = max_rel(r_ax.iter().copied(), full_lanes.iter().map(|s| s.ax), 1e-3);
+    let e32 = max_rel(r_ax.iter().copied(), single.iter().map(|s| s.ax as f64), 1e-3);
+    let e_kernel = max_rel(r_ax.iter().copied(), kernel_lanes.iter().map(|s| s.ax), 1e-9).max(max_rel(
+        reference.iter().map(|s| s.a[1]),
+        kernel_lanes.iter().map(|s| s.a[1]),
+        1e-9,
+    ));
+    println!(
+        "full lanes {:.1} ns/particle x{:.2} of scalar, max rel diff of ax {e_full:.2e}",
+        ns(tf),
+        ts / tf
+    );
     println!(
         "f32 scalar {:.1} ns/particle x{:.2} of f64, max rel diff of ax {e32:.2e}",
-        t32 / (reps * n) as f64 * 1e9,
+        ns(t32),
         ts / t32
     );
-    let mut err: f64 = 0.0;
-    for i in 0..n {
-        err = err.max((ref_s[i].ax - sums2[i].ax).abs() / (ref_s[i].ax.abs() + 1e-9));
-        err = err.max((ref_s[i].a[1] - sums2[i].a[1]).abs() / (ref_s[i].a[1].abs() + 1e-9));
-    }
     println!(
-        "scalar {:.1} ns/particle, kernel lanes {:.1} ns/particle, x{:.2}, max rel diff {err:.2e}",
-        ts / (reps * n) as f64 * 1e9,
-        tv / (reps * n) as f64 * 1e9,
+        "scalar {:.1} ns/particle, kernel lanes {:.1} ns/particle, x{:.2}, max rel diff {e_kernel:.2e}",
+        ns(ts),
+        ns(tv),
         ts / tv
     );
 }
