@@ -221,23 +221,22 @@ pub fn score_channel(case: &Case, frames: &[Frame]) -> Result<Vec<Score>> {
     let rho0 = case.fluid.rho0;
     let x_outflow = length - 2.0 * case.particles.h_over_spacing * dx;
     let bed = |x: f64| bed_at(*step_x, *step_height, x);
-    let after: Vec<&Frame> = frames.iter().filter(|f| f.t >= SPIN_UP - 1e-9).collect();
-    if after.len() < 2 {
-        bail!("{}: the run ends before the {SPIN_UP} s spin-up is over", case.name);
-    }
+    // The frames from `spin_up` on; a run that ends before has too few.
+    let since = |spin_up: f64| -> Result<Vec<&Frame>> {
+        let kept: Vec<&Frame> = frames.iter().filter(|f| f.t >= spin_up - 1e-9).collect();
+        if kept.len() < 2 {
+            bail!("{}: the run ends before the {spin_up} s spin-up is over", case.name);
+        }
+        Ok(kept)
+    };
+    let after = since(SPIN_UP)?;
     let s = |metric: &str, error: f64| Score {
         metric: metric.into(),
         error,
     };
     let mut out = Vec::new();
     if let (true, Some(xs)) = (*subcritical_inflow, step_x.filter(|_| *step_height > 0.0)) {
-        let settled: Vec<&Frame> = frames.iter().filter(|f| f.t >= STEP_SPIN_UP - 1e-9).collect();
-        if settled.len() < 2 {
-            bail!(
-                "{}: the run ends before the {STEP_SPIN_UP} s spin-up is over",
-                case.name
-            );
-        }
+        let settled = since(STEP_SPIN_UP)?;
         let steps = reattachment_length(&settled, xs, dx, x_outflow - 0.3).map_or(f64::NAN, |x| x / step_height);
         out.push(s("reattachment length [s]", steps));
         out.push(s(
