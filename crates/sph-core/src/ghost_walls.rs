@@ -238,9 +238,9 @@ impl GhostWalls {
     /// vertical above the edge it equals kappa zeta, the wall-distance
     /// length of the stream arriving there, and below the edge the face's
     /// own wall distance takes over (the smaller of the two is used), so
-    /// that l stays continuous. The wall that arrives at the edge is the one before it
-    /// in the polyline's order: a channel's walls are written in the flow's
-    /// direction.
+    /// that l stays continuous. The wall that arrives at the edge is the
+    /// one before it in the polyline's order: a channel's walls are written
+    /// in the flow's direction.
     pub fn shear_layer_length(&self, x: Vec2, beta: Real, kappa: Real) -> Option<Real> {
         self.edges
             .iter()
@@ -250,11 +250,6 @@ impl GhostWalls {
                 (xi > 0.0).then(|| beta * xi + kappa * e.normal.dot(&r).abs())
             })
             .reduce(Real::min)
-    }
-
-    /// True when the walls have a convex edge (a shear layer can separate).
-    pub fn has_convex_edge(&self) -> bool {
-        !self.edges.is_empty()
     }
 
     /// Signed distance [m] of `x` from the nearest wall segment, positive on
@@ -544,9 +539,6 @@ mod tests {
         assert!(walls.signed_distance(Vec2::new(1.5, 0.02)).unwrap() > 0.0);
     }
 
-    /// A gate hanging from above to a lip at y = 0.06: a point behind its
-    /// line but below the lip (the stream passing under it) is in front of
-    /// the wall and is not put back; one behind the gate above the lip is.
     /// The shear layer's length at a step: none upstream of the edge,
     /// beta xi on the layer's axis, continuous with the wall-distance
     /// length kappa y_wall of the stream on the vertical above the edge,
@@ -563,7 +555,6 @@ mod tests {
             ],
             slip: Slip::FreeSlip,
         }]);
-        assert!(walls.has_convex_edge());
         assert_eq!(walls.shear_layer_length(Vec2::new(0.3, 0.05), beta, kappa), None);
         let on_axis = walls.shear_layer_length(Vec2::new(xs + 0.1, s), beta, kappa).unwrap();
         assert!((on_axis - beta * 0.1).abs() < 1e-12, "{on_axis}");
@@ -589,10 +580,12 @@ mod tests {
             ],
             slip: Slip::NoSlip,
         }]);
-        assert!(!tank.has_convex_edge());
         assert_eq!(tank.shear_layer_length(Vec2::new(0.5, 0.5), beta, kappa), None);
     }
 
+    /// A gate hanging from above to a lip at y = 0.06: a point behind its
+    /// line but below the lip (the stream passing under it) is in front of
+    /// the wall and is not put back; one behind the gate above the lip is.
     #[test]
     fn a_free_end_has_no_back() {
         let walls = GhostWalls::new(&[Wall {

@@ -97,9 +97,9 @@ mod tests {
         assert!((m.length(1.0, Real::INFINITY, 0.0) - 0.08).abs() < 1e-15);
         // nu_T = c_mu (kappa y)^2 |S|.
         let nu = m.eddy_viscosity(0.05, Real::INFINITY, 0.0, 10.0);
+        assert!((nu - 0.09 * (0.41f64 * 0.05).powi(2) * 10.0).abs() < 1e-15);
         // A shear layer's cap below kappa y wins.
         assert!((m.length(0.05, 0.004, 0.0) - 0.004).abs() < 1e-15);
-        assert!((nu - 0.09 * (0.41f64 * 0.05).powi(2) * 10.0).abs() < 1e-15);
         // The free-surface row (gamma ~ 0.6) is damped by more than 100.
         assert!(m.surface_damping(0.6) < 1e-2);
     }

@@ -230,26 +230,56 @@ const VELOCITY_GRADIENT: u8 = 16;
 /// the viscous term).
 const K_EPSILON: u8 = 32;
 
-/// Run the pass for every real particle.
-///
-/// The real neighbours go four at a time through the lanes of [`lanes`]
-/// where the scene has a turbulence model (the velocity gradient and the
-/// eddy viscosity on): there the lanes measured x1.07-1.13 on T1 at both
-/// spacings and with k-epsilon; with the light term sets of the dam break
-/// (artificial viscosity alone) gathering and scattering the lanes cost
-/// what they save (x0.92-1.15, BENCHMARKS.md "Session 16"), and the
-/// scalar loop runs.
-pub fn compute_rates(input: &PassInput, terms: &RateTerms, out: PassOutput) -> RateMaxima {
-    if terms.eddy_viscosity {
-        dispatch::<true>(input, terms, out)
-    } else {
-        dispatch::<false>(input, terms, out)
+/// The optional terms of a `TERMS` value, decoded once for the scalar
+/// pair, the lanes and the pass.
+#[derive(Clone, Copy)]
+struct TermSet {
+    viscous: bool,
+    av: bool,
+    renorm: bool,
+    diffusion: bool,
+    gradient: bool,
+    keps: bool,
+    /// The moment matrix M_i (for the renormalisation or the gradient).
+    moments: bool,
+}
+
+impl TermSet {
+    #[inline(always)]
+    const fn of(terms: u8) -> Self {
+        let renorm = terms & RENORMALISE != 0;
+        let gradient = terms & VELOCITY_GRADIENT != 0;
+        Self {
+            viscous: terms & VISCOUS != 0,
+            av: terms & ARTIFICIAL_VISCOSITY != 0,
+            renorm,
+            diffusion: terms & DENSITY_DIFFUSION != 0,
+            gradient,
+            keps: terms & K_EPSILON != 0,
+            moments: renorm || gradient,
+        }
+    }
+
+    /// Whether the real neighbours go through the lanes of [`lanes`]: with
+    /// a turbulence model (the velocity gradient on), where the lanes
+    /// measured x1.07-1.13 on T1 at both spacings and with k-epsilon; with
+    /// the light pair of the dam break (artificial viscosity alone)
+    /// gathering and scattering the lanes cost what they save (x0.92-1.15,
+    /// BENCHMARKS.md "Session 16"), and the scalar loop runs.
+    const fn lanes(self) -> bool {
+        self.gradient
     }
 }
 
+/// Run the pass for every real particle.
+pub fn compute_rates(input: &PassInput, terms: &RateTerms, out: PassOutput) -> RateMaxima {
+    dispatch::<true>(input, terms, out)
+}
+
 /// [`compute_rates`] with the real neighbours four at a time in lanes
-/// (`LANES`, [`lanes`]) or one at a time (the scalar loop, also the
-/// reference the tests hold the lanes to for every term set).
+/// where the term set takes them ([`TermSet::lanes`], `LANES`) or always
+/// one at a time (the scalar loop: the reference the tests hold the lanes
+/// to).
 fn dispatch<const LANES: bool>(input: &PassInput, terms: &RateTerms, out: PassOutput) -> RateMaxima {
     let bit = |on: bool, b: u8| if on { b } else { 0 };
     let flags = bit(terms.viscosity > 0.0 || terms.eddy_viscosity, VISCOUS)
@@ -309,13 +339,15 @@ fn pair<const TERMS: u8, const BOTH: bool>(
     si: &mut PairSums,
     sj: &mut PairSums,
 ) {
-    let viscous = TERMS & VISCOUS != 0;
-    let av = TERMS & ARTIFICIAL_VISCOSITY != 0;
-    let renorm = TERMS & RENORMALISE != 0;
-    let diffusion = TERMS & DENSITY_DIFFUSION != 0;
-    let gradient = TERMS & VELOCITY_GRADIENT != 0;
-    let keps = TERMS & K_EPSILON != 0;
-    let moments = renorm || gradient;
+    let TermSet {
+        viscous,
+        av,
+        renorm,
+        diffusion,
+        gradient,
+        keps,
+        moments,
+    } = TermSet::of(TERMS);
     let h_sq = k.h() * k.h();
     let rij = di.pos - dj.pos;
     let r_sq = rij.norm_squared();
@@ -431,11 +463,14 @@ fn add_side<const TERMS: u8>(
     eps_other: Real,
     own_image: bool,
 ) {
-    let renorm = TERMS & RENORMALISE != 0;
-    let diffusion = TERMS & DENSITY_DIFFUSION != 0;
-    let gradient = TERMS & VELOCITY_GRADIENT != 0;
-    let keps = TERMS & K_EPSILON != 0;
-    let moments = renorm || gradient;
+    let TermSet {
+        renorm,
+        diffusion,
+        gradient,
+        keps,
+        moments,
+        ..
+    } = TermSet::of(TERMS);
     s.acc += acc;
     if renorm {
         s.b += m_other * t.outer;
@@ -464,10 +499,14 @@ fn add_side<const TERMS: u8>(
 }
 
 fn run<const TERMS: u8, const LANES: bool>(input: &PassInput, terms: &RateTerms, out: PassOutput) -> RateMaxima {
-    let renorm = TERMS & RENORMALISE != 0;
-    let gradient = TERMS & VELOCITY_GRADIENT != 0;
-    let keps = TERMS & K_EPSILON != 0;
-    let moments = renorm || gradient;
+    let set = TermSet::of(TERMS);
+    let TermSet {
+        renorm,
+        gradient,
+        keps,
+        moments,
+        ..
+    } = set;
     let k = input.kernel;
     let w0 = k.value(0.0);
     let data = input.data;
@@ -506,7 +545,7 @@ fn run<const TERMS: u8, const LANES: bool>(input: &PassInput, terms: &RateTerms,
             // (The lane path behind a constant branch, so that the scalar
             // instances carry no trace of it: compiled into them, never run,
             // it made the dam break 20 % slower.)
-            let rest = if LANES {
+            let rest = if LANES && set.lanes() {
                 let groups = reals.chunks_exact(lanes::LANES);
                 let rest = groups.remainder();
                 if groups.len() > 0 {
@@ -812,8 +851,10 @@ mod tests {
 
     /// The lanes (four real neighbours at a time) give every output of the
     /// scalar pair loop to round-off, for each of the 64 ways of switching
-    /// the six optional terms, on the strip with wall images; the lanes
-    /// change only the order of the additions.
+    /// the six optional terms, on the strip with wall images (the lanes run
+    /// in the 32 with a turbulence model, [`TermSet::lanes`]; the others
+    /// take the scalar loop either way); the lanes change only the order of
+    /// the additions.
     #[test]
     fn lanes_equal_the_scalar_pair_for_every_term_set() {
         let (p, kernel, nl) = strip();

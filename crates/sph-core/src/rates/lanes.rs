@@ -24,10 +24,7 @@
 
 use wide::f64x4;
 
-use super::{
-    KEpsData, PairData, PairSums, RateTerms, ARTIFICIAL_VISCOSITY, DENSITY_DIFFUSION, K_EPSILON, RENORMALISE,
-    VELOCITY_GRADIENT, VISCOUS,
-};
+use super::{KEpsData, PairData, PairSums, RateTerms, TermSet};
 use crate::kernel::WendlandC2;
 use crate::math::{Mat2, Real, Vec2};
 use crate::momentum::VISCOUS_ETA_SQ;
@@ -37,9 +34,9 @@ pub const LANES: usize = 4;
 
 type V = f64x4;
 
-/// One field of the four neighbours.
+/// One field of the four neighbours' records.
 #[inline(always)]
-fn gather(d: &[&PairData; LANES], field: impl Fn(&PairData) -> Real) -> V {
+fn gather<T>(d: &[&T; LANES], field: impl Fn(&T) -> Real) -> V {
     f64x4::new([field(d[0]), field(d[1]), field(d[2]), field(d[3])])
 }
 
@@ -60,40 +57,11 @@ pub struct LaneSums {
     eps_sum: V,
 }
 
-/// Which optional terms a term set has.
-#[derive(Clone, Copy)]
-struct Terms {
-    viscous: bool,
-    av: bool,
-    renorm: bool,
-    diffusion: bool,
-    moments: bool,
-    gradient: bool,
-    keps: bool,
-}
-
-impl Terms {
-    #[inline(always)]
-    const fn of(terms: u8) -> Self {
-        let renorm = terms & RENORMALISE != 0;
-        let gradient = terms & VELOCITY_GRADIENT != 0;
-        Self {
-            viscous: terms & VISCOUS != 0,
-            av: terms & ARTIFICIAL_VISCOSITY != 0,
-            renorm,
-            diffusion: terms & DENSITY_DIFFUSION != 0,
-            moments: renorm || gradient,
-            gradient,
-            keps: terms & K_EPSILON != 0,
-        }
-    }
-}
-
 impl LaneSums {
     /// Add `o` lane-wise, the sums the term set writes only.
     #[inline(always)]
     fn add<const TERMS: u8>(&mut self, o: &Self) {
-        let t = Terms::of(TERMS);
+        let t = TermSet::of(TERMS);
         let add_n = |s: &mut [V], o: &[V]| s.iter_mut().zip(o).for_each(|(s, o)| *s += *o);
         add_n(&mut self.acc, &o.acc);
         if t.renorm {
@@ -123,7 +91,7 @@ impl LaneSums {
     /// and the Shepard weight receive the same terms.
     #[inline(always)]
     fn add_to_sums<const TERMS: u8>(&self, s: &mut PairSums, lane: impl Fn(V) -> Real) {
-        let t = Terms::of(TERMS);
+        let t = TermSet::of(TERMS);
         let mat = |m: &[V; 4]| Mat2::new(lane(m[0]), lane(m[1]), lane(m[2]), lane(m[3]));
         let vec = |v: &[V; 2]| Vec2::new(lane(v[0]), lane(v[1]));
         s.acc += vec(&self.acc);
@@ -195,7 +163,7 @@ pub fn pair_lanes<const TERMS: u8>(
     chunk: &mut [PairSums],
     js: [usize; LANES],
 ) {
-    let t = Terms::of(TERMS);
+    let t = TermSet::of(TERMS);
     let one = f64x4::ONE;
     let h_sq = k.h() * k.h();
     let rx = di.pos.x - gather(&dj, |d| d.pos.x);
@@ -234,10 +202,10 @@ pub fn pair_lanes<const TERMS: u8>(
         zero
     };
     let (dk, de) = if t.keps {
-        let cke = 2.0 * (kei.nu_t + gather_ke(&kej, |e| e.nu_t)) * inv_rho_sum * f * r_sq * inv_v;
+        let cke = 2.0 * (kei.nu_t + gather(&kej, |e| e.nu_t)) * inv_rho_sum * f * r_sq * inv_v;
         (
-            cke * (kei.k - gather_ke(&kej, |e| e.k)),
-            cke * (kei.eps - gather_ke(&kej, |e| e.eps)),
+            cke * (kei.k - gather(&kej, |e| e.k)),
+            cke * (kei.eps - gather(&kej, |e| e.eps)),
         )
     } else {
         (zero, zero)
@@ -275,7 +243,7 @@ pub fn pair_lanes<const TERMS: u8>(
         gather(&dj, |d| d.mass),
         gather(&dj, |d| d.vol),
         [gather(&dj, |d| d.vel.x), gather(&dj, |d| d.vel.y)],
-        if t.keps { gather_ke(&kej, |e| e.eps) } else { zero },
+        if t.keps { gather(&kej, |e| e.eps) } else { zero },
     );
     si.add::<TERMS>(&for_i);
     let for_j = side::<TERMS>(
@@ -292,18 +260,12 @@ pub fn pair_lanes<const TERMS: u8>(
     }
 }
 
-/// One k-epsilon field of the four neighbours.
-#[inline(always)]
-fn gather_ke(e: &[&KEpsData; LANES], field: impl Fn(&KEpsData) -> Real) -> V {
-    f64x4::new([field(e[0]), field(e[1]), field(e[2]), field(e[3])])
-}
-
 /// What four pairs add to one side: `own` is i (sign +1, the pairs' r and
 /// gradW as computed) or the j_l (sign -1); `m`, `vol`, `vel`, `eps` are
 /// the other side's, lane by lane.
 #[inline(always)]
 fn side<const TERMS: u8>(p: &PairLanes, sign: Real, own_inv_rho: V, m: V, vol: V, vel: [V; 2], eps: V) -> LaneSums {
-    let t = Terms::of(TERMS);
+    let t = TermSet::of(TERMS);
     let mc = sign * m * p.c;
     let mut s = LaneSums {
         acc: [-(mc * p.gx), -(mc * p.gy)],
