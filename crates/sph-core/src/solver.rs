@@ -84,6 +84,24 @@ pub struct StepStats {
     pub max_density_deviation: Real,
 }
 
+impl Default for StepStats {
+    /// Nothing counted yet (the smallest step infinite).
+    fn default() -> Self {
+        Self {
+            steps: 0,
+            dt_min: Real::INFINITY,
+            dt_max: 0.0,
+            rebuilds: 0,
+            wall_pushes: 0,
+            wall_contacts: 0,
+            spray_resets: 0,
+            created: 0,
+            removed: 0,
+            max_density_deviation: 0.0,
+        }
+    }
+}
+
 /// Wall time spent in each phase of the step loop [s], summed over the run.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct PhaseTimes {
@@ -232,18 +250,7 @@ impl Simulation {
             phases: PhaseTimes::default(),
             maxima: RateMaxima::default(),
             time: 0.0,
-            stats: StepStats {
-                steps: 0,
-                dt_min: Real::INFINITY,
-                dt_max: 0.0,
-                rebuilds: 0,
-                wall_pushes: 0,
-                wall_contacts: 0,
-                spray_resets: 0,
-                created: 0,
-                removed: 0,
-                max_density_deviation: 0.0,
-            },
+            stats: StepStats::default(),
             scene,
         };
         sim.rebuild()?;

@@ -11,8 +11,10 @@ use std::path::Path;
 use anyhow::{bail, Context, Result};
 use sph_core::{Kind, OpenState, ParticleInit, Particles, SolverState, StepStats, Vec2};
 
-const MAGIC: &[u8; 8] = b"SPHCKPT3";
-/// The previous format: the same without `max_density_deviation` (read as 0).
+const MAGIC: &[u8; 8] = b"SPHCKPT4";
+/// The previous formats, still read: version 3 without `started_from` (read
+/// as None), version 2 also without `max_density_deviation` (read as 0).
+const MAGIC_V3: &[u8; 8] = b"SPHCKPT3";
 const MAGIC_V2: &[u8; 8] = b"SPHCKPT2";
 
 /// File name of the checkpoint inside a run directory.
@@ -38,6 +40,8 @@ pub struct RunCheckpoint {
     pub sums: [f64; 3],
     /// Outflow head per frame (t, head).
     pub outflow_head: Vec<(f64, f64)>,
+    /// The run this one branched from (`--start-from`) and when, if it did.
+    pub started_from: Option<String>,
     /// The solver.
     pub solver: SolverState,
 }
@@ -170,6 +174,13 @@ impl RunCheckpoint {
         o.f64(self.output_s);
         self.sums.iter().for_each(|&x| o.f64(x));
         o.f64s(&self.outflow_head.iter().flat_map(|&(a, b)| [a, b]).collect::<Vec<_>>());
+        match &self.started_from {
+            None => o.u64(0),
+            Some(text) => {
+                o.u64(text.len() as u64 + 1);
+                o.0.extend_from_slice(text.as_bytes());
+            }
+        }
         let s = &self.solver;
         o.f64(s.time);
         let st = &s.stats;
@@ -213,10 +224,16 @@ impl RunCheckpoint {
 
     /// Parse (None for the reason it is not a valid checkpoint).
     pub fn decode(bytes: &[u8]) -> Result<Self> {
-        if bytes.len() < MAGIC.len() + 8 || (&bytes[..8] != MAGIC && &bytes[..8] != MAGIC_V2) {
+        let version = match bytes.get(..8) {
+            _ if bytes.len() < MAGIC.len() + 8 => 0,
+            Some(m) if m == MAGIC => 4,
+            Some(m) if m == MAGIC_V3 => 3,
+            Some(m) if m == MAGIC_V2 => 2,
+            _ => 0,
+        };
+        if version == 0 {
             bail!("not a checkpoint (bad magic)");
         }
-        let v2 = &bytes[..8] == MAGIC_V2;
         let (body, tail) = bytes.split_at(bytes.len() - 8);
         if digest(body) != u64::from_le_bytes(tail.try_into()?) {
             bail!("checksum mismatch (truncated or damaged)");
@@ -231,6 +248,10 @@ impl RunCheckpoint {
         let sums = [i.f64()?, i.f64()?, i.f64()?];
         let heads = i.f64s()?;
         let outflow_head = heads.chunks(2).map(|c| (c[0], c[1])).collect();
+        let started_from = match if version >= 4 { i.u64()? } else { 0 } {
+            0 => None,
+            n => Some(String::from_utf8(i.take(n as usize - 1)?.to_vec()).context("started_from: not UTF-8")?),
+        };
         let time = i.f64()?;
         let mut u = [0u64; 7];
         for v in &mut u {
@@ -246,7 +267,7 @@ impl RunCheckpoint {
             removed: u[6],
             dt_min: i.f64()?,
             dt_max: i.f64()?,
-            max_density_deviation: if v2 { 0.0 } else { i.f64()? },
+            max_density_deviation: if version == 2 { 0.0 } else { i.f64()? },
         };
         let pos = unpairs(i.f64s()?)?;
         let vel = unpairs(i.f64s()?)?;
@@ -281,6 +302,7 @@ impl RunCheckpoint {
             output_s,
             sums,
             outflow_head,
+            started_from,
             solver: SolverState {
                 time,
                 stats,
@@ -330,6 +352,7 @@ mod tests {
             output_s: 0.25,
             sums: [1.0, 2.0, 3.0],
             outflow_head: vec![(0.0, 0.16), (0.1, 0.161)],
+            started_from: Some("runs/T1 at t = 0.5 s".to_string()),
             solver: SolverState {
                 time: 0.7,
                 stats: StepStats {
@@ -375,6 +398,29 @@ mod tests {
     fn round_trip_is_exact() {
         let c = sample();
         assert_eq!(RunCheckpoint::decode(&c.encode()).unwrap(), c);
+        let plain = RunCheckpoint {
+            started_from: None,
+            ..sample()
+        };
+        assert_eq!(RunCheckpoint::decode(&plain.encode()).unwrap(), plain);
+    }
+
+    /// A version-3 file (the study's runs of session 14 write them) reads
+    /// as the same checkpoint without `started_from`.
+    #[test]
+    fn version_3_files_are_read() {
+        let c = RunCheckpoint {
+            started_from: None,
+            ..sample()
+        };
+        let v4 = c.encode();
+        // v3 = v4 without the started_from field (one u64 after the heads).
+        let at = 8 + 8 * 9 + 8 * (1 + 2 * c.outflow_head.len());
+        assert_eq!(&v4[at..at + 8], &0u64.to_le_bytes());
+        let mut v3 = [MAGIC_V3.as_slice(), &v4[8..at], &v4[at + 8..v4.len() - 8]].concat();
+        let sum = digest(&v3);
+        v3.extend_from_slice(&sum.to_le_bytes());
+        assert_eq!(RunCheckpoint::decode(&v3).unwrap(), c);
     }
 
     #[test]

@@ -4,7 +4,9 @@
 //! `frames.parquet` + `run.json` (+ VTK; + `bed.parquet`, the time-averaged
 //! bed probes of a channel scene). Both Parquet files are written in parts
 //! (`parted`) so that a checkpointed run resumes without loss. The binary `sph-run` is a thin
-//! shell over [`run_case`]; `sph-validate` runs the validation ladder.
+//! shell over [`run_case`]; `sph-validate` runs the validation ladder. A run
+//! carries on from its own checkpoint (`--resume`, `checkpoint`) or starts
+//! from another run's with other numerics (`--start-from`, `branch`).
 //!
 //! ```no_run
 //! use sph_run::{load_case, run_case, RunOptions};
@@ -15,6 +17,7 @@
 
 pub mod atomic;
 pub mod bed_writer;
+pub mod branch;
 pub mod case;
 pub mod channel_metrics;
 pub mod checkpoint;

@@ -1,4 +1,4 @@
-//! `sph-run CASE.toml --out DIR [--set section.key=value ...] [--threads N] [--vtk]`
+//! `sph-run CASE.toml --out DIR [--set section.key=value ...] [--threads N] [--vtk] [--resume] [--start-from RUN]`
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -33,6 +33,12 @@ struct Args {
     /// Carry on from DIR/checkpoint.bin (start at t = 0 if there is none).
     #[arg(long)]
     resume: bool,
+    /// Start from the checkpoint of another run, RUN/checkpoint.bin (a
+    /// branch): its particles, open-boundary state and time, this case's
+    /// numerics. The geometry must be the same. With --resume, a checkpoint
+    /// of this run's own comes first.
+    #[arg(long, value_name = "RUN")]
+    start_from: Option<PathBuf>,
     /// Wall-clock minutes between checkpoints (0: only on Ctrl-C/SIGTERM).
     #[arg(long, default_value_t = 5.0, value_name = "MINUTES")]
     checkpoint_every: f64,
@@ -83,6 +89,7 @@ fn main() -> ExitCode {
         progress: !args.quiet,
         case_text,
         resume: args.resume,
+        start_from: args.start_from.clone(),
         checkpoint_every: (args.checkpoint_every > 0.0).then(|| Duration::from_secs_f64(60.0 * args.checkpoint_every)),
         interrupt: Some(interrupt),
     };

@@ -23,7 +23,7 @@ pub struct RunInfo {
     pub fluid_particles: f64,
     /// Image (ghost and periodic) particles, mean over the frames.
     pub image_particles: f64,
-    /// Time steps taken.
+    /// Time steps taken (a branch, `started_from`: since its source's start).
     pub steps: u64,
     /// Simulated time reached [s].
     pub sim_time: f64,
@@ -71,6 +71,9 @@ pub struct RunInfo {
     pub version: String,
     /// Git revision of the build.
     pub git_revision: String,
+    /// The run this one branched from (`--start-from`) and when, if it did.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub started_from: Option<String>,
     /// Walls, periodic extents and bounds.
     pub geometry: Geometry,
 }

@@ -35,6 +35,9 @@ pub struct RunOptions {
     pub case_text: String,
     /// Carry on from `out/checkpoint.bin` if there is one.
     pub resume: bool,
+    /// Start from another run's checkpoint (a branch, see [`crate::branch`])
+    /// unless `resume` finds one of this run's own.
+    pub start_from: Option<PathBuf>,
     /// Wall time between checkpoints (None: none, except on a signal).
     pub checkpoint_every: Option<Duration>,
     /// Set (by a signal handler) to stop at the next frame with a checkpoint.
@@ -52,6 +55,7 @@ impl RunOptions {
             progress: false,
             case_text: String::new(),
             resume: false,
+            start_from: None,
             checkpoint_every: Some(Duration::from_secs(300)),
             interrupt: None,
         }
@@ -103,36 +107,65 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
                 opts.out.display()
             );
         }
-    } else if opts.resume && opts.progress {
+    } else if opts.resume && opts.progress && opts.start_from.is_none() {
         eprintln!(
             "{}: no checkpoint in {}; starting at t = 0",
             case.name,
             opts.out.display()
         );
     }
-    let mut sim = match &resumed {
+    let geometry_text = serde_json::to_string(&geometry)?;
+    let branched = match (&resumed, &opts.start_from) {
+        (None, Some(src)) => Some(crate::branch::load_source(
+            src,
+            &serde_json::from_str(&geometry_text)?,
+            case.turbulence.model == TurbulenceModel::KEpsilon,
+        )?),
+        _ => None,
+    };
+    let mut sim = match resumed.as_ref().or(branched.as_ref()) {
         Some(c) => Simulation::resume(built.scene, &c.solver),
         None => Simulation::new(built.scene),
     }
     .map_err(|e| anyhow::anyhow!("{}: {e}", case.name))?;
-    let metadata = vec![
+    let mut metadata = vec![
         ("case".to_string(), opts.case_text.clone()),
         ("case_name".to_string(), case.name.clone()),
         ("sph_run_version".to_string(), env!("CARGO_PKG_VERSION").to_string()),
         ("git_revision".to_string(), GIT_REVISION.to_string()),
-        ("geometry".to_string(), serde_json::to_string(&geometry)?),
+        ("geometry".to_string(), geometry_text),
     ];
+    let started_from = match (&branched, &opts.start_from) {
+        (Some(_), Some(src)) => Some(format!("{} at t = {} s", src.display(), sim.time())),
+        _ => resumed.as_ref().and_then(|c| c.started_from.clone()),
+    };
+    if let Some(from) = &started_from {
+        if sim.time() >= case.time.end {
+            anyhow::bail!(
+                "{}: time.end = {} s: the branch starts at t = {} s, at or past it",
+                case.name,
+                case.time.end,
+                sim.time()
+            );
+        }
+        metadata.push(("started_from".to_string(), from.clone()));
+    }
     let turbulence = TurbulenceColumns {
         nu_t: case.turbulence.model != TurbulenceModel::None,
         k_eps: case.turbulence.model == TurbulenceModel::KEpsilon,
     };
-    let (first_frame, keep_parts) = resumed.as_ref().map_or((0, 0), |c| (c.frame as usize + 1, c.parts));
+    // A branch writes its frames from the source's next one on.
+    let (first_frame, keep_parts, frames_on_disk) = match (&resumed, &branched) {
+        (Some(c), _) => (c.frame as usize + 1, c.parts, c.frame as usize + 1),
+        (None, Some(_)) => ((sim.time() / case.output.interval + 1e-6).floor() as usize + 1, 0, 0),
+        (None, None) => (0, 0, 0),
+    };
     let mut frames = FrameWriter::create(
         &opts.out.join("frames.parquet"),
         metadata,
         turbulence,
         keep_parts,
-        first_frame,
+        frames_on_disk,
     )?;
     let mut bed = if built.bed_stations.is_empty() {
         None
@@ -162,8 +195,9 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
     let setup_s = setup_start.elapsed().as_secs_f64();
 
     let n_frames = (case.time.end / case.output.interval + 1e-9).floor() as usize;
-    let progress = Progress::new(opts.progress, sim.time(), case.time.end, &case.name);
     let mut loop_time = Duration::from_secs_f64(resumed.as_ref().map_or(0.0, |c| c.loop_s));
+    let loop_before = loop_time;
+    let progress = Progress::new(opts.progress, &sim, case.time.end, &case.name);
     let mut output_time = Duration::from_secs_f64(resumed.as_ref().map_or(0.0, |c| c.output_s));
     let [mut particle_sum, mut image_sum, mut particle_steps] = resumed.as_ref().map_or([0.0; 3], |c| c.sums);
     let mut outflow_head = resumed.as_ref().map_or_else(Vec::new, |c| c.outflow_head.clone());
@@ -220,6 +254,7 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
                 output_s: output_time.as_secs_f64(),
                 sums: [particle_sum, image_sum, particle_steps],
                 outflow_head: outflow_head.clone(),
+                started_from: started_from.clone(),
                 solver: sim.state(),
             }
             .save(&opts.out)?;
@@ -231,7 +266,7 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
         } else {
             output_time += start.elapsed();
         }
-        progress.update(&sim, loop_time);
+        progress.update(&sim, loop_time - loop_before);
     }
     progress.finish();
     let n_written = frames.frames();
@@ -305,6 +340,7 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
         outflow_head,
         version: env!("CARGO_PKG_VERSION").to_string(),
         git_revision: GIT_REVISION.to_string(),
+        started_from,
         geometry,
     };
     write_run_info(&opts.out, &info)?;
@@ -325,6 +361,7 @@ struct Progress {
     bar: Option<ProgressBar>,
     log: bool,
     start_time: f64,
+    start_steps: u64,
     end: f64,
     started: Instant,
     last_log: std::cell::Cell<Instant>,
@@ -332,7 +369,7 @@ struct Progress {
 }
 
 impl Progress {
-    fn new(enabled: bool, start_time: f64, end: f64, name: &str) -> Self {
+    fn new(enabled: bool, sim: &Simulation, end: f64, name: &str) -> Self {
         let tty = std::io::stderr().is_terminal();
         let bar = (enabled && tty).then(|| {
             let bar = ProgressBar::new(1000);
@@ -347,7 +384,8 @@ impl Progress {
         Self {
             bar,
             log: enabled && !tty,
-            start_time,
+            start_time: sim.time(),
+            start_steps: sim.stats().steps,
             end,
             started: Instant::now(),
             last_log: std::cell::Cell::new(Instant::now()),
@@ -355,8 +393,9 @@ impl Progress {
         }
     }
 
+    /// `loop_time`: the step loop's wall time since this process started.
     fn update(&self, sim: &Simulation, loop_time: Duration) {
-        let steps = sim.stats().steps;
+        let steps = sim.stats().steps - self.start_steps;
         let rate = steps as f64 / loop_time.as_secs_f64().max(1e-9);
         let msg = format!(
             "t = {:.3}/{:.3} s, {} particles, {:.0} steps/s",

@@ -1,0 +1,169 @@
+//! `sph-run CASE --start-from RUN`: a run that starts from another run's
+//! checkpoint, a branch. The particles, the open boundaries' state (inflow
+//! clock, outflow head, tailgate) and the time come from `RUN/checkpoint.bin`;
+//! everything else (numerics, turbulence model, end time, output) from this
+//! case. So a spun-up flow can be carried on with other numerics without
+//! paying for the spin-up again: the study's T1 at 0.005 m past 40 s with
+//! another closure, say.
+//!
+//! The geometry must be the source's to the bit (walls, channel, spacing,
+//! smoothing length: the `geometry` key of its frames' metadata against this
+//! case's), or the particles would sit in another channel; a k-epsilon branch
+//! needs a source that carried k and epsilon. A branch of the same case as its
+//! source continues it exactly as `--resume` would (test
+//! `tests/branch.rs`).
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{bail, Context, Result};
+use serde_json::Value;
+use sph_core::StepStats;
+
+use crate::checkpoint::{RunCheckpoint, FILE};
+use crate::parted::parts_dir;
+
+/// The checkpoint of `src` to start a branch from, checked against this
+/// case's `geometry` (as written in the frames' metadata) and turbulence
+/// model (`k_epsilon`: this case carries k and epsilon).
+pub fn load_source(src: &Path, geometry: &Value, k_epsilon: bool) -> Result<RunCheckpoint> {
+    let Some(c) = RunCheckpoint::load(src)? else {
+        bail!(
+            "{}: no checkpoint to start from (a finished run keeps none; use a running or interrupted one)",
+            src.join(FILE).display()
+        );
+    };
+    let (path, theirs) = source_geometry(src)?;
+    if let Some(diff) = first_difference("", &theirs, geometry) {
+        bail!(
+            "{}: geometry key {diff}: a branch must keep its source's walls, channel and spacing",
+            path.display()
+        );
+    }
+    if k_epsilon {
+        let p = &c.solver.particles;
+        let carried = (0..p.n_real).all(|i| p.k[i] > 0.0 && p.eps[i] > 0.0);
+        if !carried {
+            bail!(
+                "{}: turbulence.model = \"k_epsilon\": the source carried no k and epsilon (start k-epsilon from t = 0)",
+                src.join(FILE).display()
+            );
+        }
+    }
+    // The branch's run.json counts its own particles created and removed,
+    // wall contacts and extremes (the source's are in its own); the step
+    // count goes on, as it paces the every-n-steps passes (pressure
+    // smoothing, density relaxation).
+    let mut c = c;
+    c.solver.stats = StepStats {
+        steps: c.solver.stats.steps,
+        ..StepStats::default()
+    };
+    c.solver.open.created = 0;
+    c.solver.open.removed = 0;
+    Ok(c)
+}
+
+/// The `geometry` metadata of `src`'s frames: frames.parquet if the run
+/// has finished writing it, else the first of its parts.
+fn source_geometry(src: &Path) -> Result<(PathBuf, Value)> {
+    let file = src.join("frames.parquet");
+    let path = if file.exists() {
+        file
+    } else {
+        let dir = parts_dir(&file);
+        let mut parts: Vec<PathBuf> = std::fs::read_dir(&dir)
+            .with_context(|| format!("{}: no frames to read the source's geometry from", dir.display()))?
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.extension().is_some_and(|x| x == "parquet"))
+            .collect();
+        parts.sort();
+        match parts.into_iter().next() {
+            Some(p) => p,
+            None => bail!(
+                "{}: no complete frame part to read the source's geometry from",
+                dir.display()
+            ),
+        }
+    };
+    let reader = parquet::file::serialized_reader::SerializedFileReader::new(
+        std::fs::File::open(&path).with_context(|| format!("{}: cannot open", path.display()))?,
+    )
+    .with_context(|| format!("{}: not a Parquet file", path.display()))?;
+    use parquet::file::reader::FileReader;
+    let text = reader
+        .metadata()
+        .file_metadata()
+        .key_value_metadata()
+        .and_then(|kv| kv.iter().find(|k| k.key == "geometry"))
+        .and_then(|k| k.value.clone());
+    let Some(text) = text else {
+        bail!("{}: metadata key geometry: missing", path.display());
+    };
+    let value = serde_json::from_str(&text).with_context(|| format!("{}: metadata key geometry", path.display()))?;
+    Ok((path, value))
+}
+
+/// The first place where `a` (the source's) and `b` (this case's) differ,
+/// as `path: A there, B here`; None if they are equal.
+fn first_difference(at: &str, a: &Value, b: &Value) -> Option<String> {
+    let join = |k: &str| {
+        if at.is_empty() {
+            k.to_string()
+        } else {
+            format!("{at}.{k}")
+        }
+    };
+    match (a, b) {
+        (Value::Object(x), Value::Object(y)) => {
+            let mut keys: Vec<&String> = x.keys().chain(y.keys()).collect();
+            keys.sort();
+            keys.dedup();
+            keys.into_iter().find_map(|k| match (x.get(k), y.get(k)) {
+                (Some(u), Some(v)) => first_difference(&join(k), u, v),
+                (u, v) => Some(format!("{}: {} there, {} here", join(k), shown(u), shown(v))),
+            })
+        }
+        (Value::Array(x), Value::Array(y)) if x.len() == y.len() => x
+            .iter()
+            .zip(y)
+            .enumerate()
+            .find_map(|(i, (u, v))| first_difference(&format!("{at}[{i}]"), u, v)),
+        _ if a == b => None,
+        _ => Some(format!("{at}: {a} there, {b} here")),
+    }
+}
+
+fn shown(v: Option<&Value>) -> String {
+    v.map_or_else(|| "absent".to_string(), Value::to_string)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    #[test]
+    fn the_first_difference_is_named_by_its_path() {
+        let a =
+            json!({"walls": [{"points": [[0.0, 0.032], [0.5, 0.032]]}], "channel": {"spacing": 0.005, "h": 0.0075}});
+        assert_eq!(first_difference("", &a, &a.clone()), None);
+        let mut b = a.clone();
+        b["channel"]["spacing"] = json!(0.01);
+        assert_eq!(
+            first_difference("", &a, &b).unwrap(),
+            "channel.spacing: 0.005 there, 0.01 here"
+        );
+        let mut c = a.clone();
+        c["walls"][0]["points"][1][0] = json!(0.6);
+        assert_eq!(
+            first_difference("", &a, &c).unwrap(),
+            "walls[0].points[1][0]: 0.5 there, 0.6 here"
+        );
+        let mut d = a.clone();
+        d["channel"].as_object_mut().unwrap().remove("h");
+        assert_eq!(
+            first_difference("", &a, &d).unwrap(),
+            "channel.h: 0.0075 there, absent here"
+        );
+    }
+}

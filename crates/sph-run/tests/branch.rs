@@ -1,0 +1,147 @@
+//! `--start-from RUN`: a branch of the same case continues its source
+//! exactly as the uninterrupted run does; a branch that changes the
+//! geometry, asks for k-epsilon from a mixing-length source, starts past
+//! its end or has no checkpoint to start from is refused with one line.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::time::{Duration, Instant};
+
+use sph_run::checkpoint::RunCheckpoint;
+use sph_run::frames_reader::{read_frames, Frame};
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// T1 at 0.015 m with the tailgate, started full, frames every 0.05 s.
+fn command(case: &str, out: &Path, extra: &[&str]) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_sph-run"));
+    c.arg(root().join(case)).arg("--out").arg(out).arg("-q");
+    for s in [
+        "particles.spacing=0.015",
+        "output.interval=0.05",
+        "scene.tailgate=true",
+        "scene.initially_dry=false",
+    ] {
+        c.arg("--set").arg(s);
+    }
+    c.args(extra);
+    c
+}
+
+fn run(mut c: Command) -> Output {
+    c.output().unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).trim().to_string()
+}
+
+fn same(a: &Frame, b: &Frame) -> bool {
+    a.t == b.t && a.id == b.id && a.x == b.x && a.y == b.y && a.u == b.u && a.v == b.v && a.p == b.p && a.rho == b.rho
+}
+
+#[test]
+fn a_branch_of_the_same_case_continues_its_source_to_the_bit() {
+    let dir = tempfile::tempdir().unwrap();
+    let (full, source, branch) = (
+        dir.path().join("full"),
+        dir.path().join("source"),
+        dir.path().join("branch"),
+    );
+    let end = ["--set", "time.end=0.5"];
+    assert!(run(command("cases/T1.toml", &full, &end)).status.success());
+
+    // The source: the same flow with a later end, killed once it has
+    // checkpointed past 0.1 s (a checkpoint at nearly every frame).
+    let mut child = command(
+        "cases/T1.toml",
+        &source,
+        &["--set", "time.end=5", "--checkpoint-every", "0.0001"],
+    )
+    .spawn()
+    .unwrap();
+    let deadline = Instant::now() + Duration::from_secs(120);
+    let checkpointed = || RunCheckpoint::load(&source).ok().flatten().map(|c| c.solver.time);
+    while checkpointed().is_none_or(|t| t < 0.1) && Instant::now() < deadline {
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let t0 = checkpointed().expect("the source wrote no checkpoint in 120 s");
+    assert!((0.1..0.5).contains(&t0), "checkpoint at {t0} s");
+
+    let mut c = command("cases/T1.toml", &branch, &end);
+    c.arg("--start-from").arg(&source);
+    let o = run(c);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (a, b) = (
+        read_frames(&full.join("frames.parquet")).unwrap(),
+        read_frames(&branch.join("frames.parquet")).unwrap(),
+    );
+    assert!(!b.is_empty() && b.len() < a.len(), "{} frames of {}", b.len(), a.len());
+    let skip = a.len() - b.len();
+    assert!(
+        (b[0].t - t0 - 0.05).abs() < 1e-9 && (b[0].t - a[skip].t).abs() < 1e-12,
+        "first frame at {}",
+        b[0].t
+    );
+    for (fa, fb) in a[skip..].iter().zip(&b) {
+        assert!(same(fa, fb), "the branch departs from the run at t = {}", fb.t);
+    }
+    let info: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(branch.join("run.json")).unwrap()).unwrap();
+    let from = info["started_from"].as_str().unwrap();
+    assert!(from.contains("source at t = "), "{from}");
+    // The steps count from the source's start: the same as the run's.
+    let steps = |dir: &Path| {
+        let info: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("run.json")).unwrap()).unwrap();
+        info["steps"].as_u64().unwrap()
+    };
+    assert_eq!(steps(&branch), steps(&full));
+
+    // Another artificial viscosity: the same start, then another flow.
+    let other = dir.path().join("other");
+    let mut c = command(
+        "cases/T1.toml",
+        &other,
+        &["--set", "time.end=0.5", "--set", "numerics.artificial_viscosity=0.005"],
+    );
+    c.arg("--start-from").arg(&source);
+    assert!(run(c).status.success());
+    let o = read_frames(&other.join("frames.parquet")).unwrap();
+    assert_eq!(o.len(), b.len());
+    assert!(o[0].t == b[0].t && !same(&o[o.len() - 1], &b[b.len() - 1]));
+
+    // Refused, with the file and the key named, nothing written:
+    let refused = |case: &str, extra: &[&str], from: &Path, expect: &str| {
+        let out = dir.path().join("refused");
+        let mut c = command(case, &out, extra);
+        c.arg("--start-from").arg(from);
+        let o = run(c);
+        let e = stderr(&o);
+        assert!(!o.status.success(), "accepted: {extra:?}");
+        assert!(e.contains(expect) && e.lines().count() == 1, "{e}");
+        assert!(!out.join("frames.parquet").exists() && !out.join(".frames.parts").exists());
+    };
+    // the drop moved (another geometry),
+    refused(
+        "cases/T1.toml",
+        &["--set", "time.end=0.5", "--set", "scene.step_x=0.6"],
+        &source,
+        "geometry key",
+    );
+    // k-epsilon from a mixing-length flow,
+    refused(
+        "cases/T1b.toml",
+        &["--set", "time.end=0.5"],
+        &source,
+        "no k and epsilon",
+    );
+    // an end before the start,
+    refused("cases/T1.toml", &["--set", "time.end=0.05"], &source, "at or past it");
+    // a finished run (no checkpoint).
+    refused("cases/T1.toml", &end, &full, "no checkpoint to start from");
+}
