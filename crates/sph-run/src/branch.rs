@@ -1,5 +1,6 @@
 //! `sph-run CASE --start-from RUN`: a run that starts from another run's
-//! checkpoint, a branch. The particles, the open boundaries' state (inflow
+//! checkpoint (or, if it has finished, the last state it kept with
+//! `--keep-final-state`), a branch. The particles, the open boundaries' state (inflow
 //! clock, outflow head, tailgate) and the time come from `RUN/checkpoint.bin`;
 //! everything else (numerics, turbulence model, end time, output) from this
 //! case. So a spun-up flow can be carried on with other numerics without
@@ -19,18 +20,22 @@ use anyhow::{bail, Context, Result};
 use serde_json::Value;
 use sph_core::StepStats;
 
-use crate::checkpoint::{RunCheckpoint, FILE};
+use crate::checkpoint::{RunCheckpoint, FILE, FINAL};
 use crate::parted::parts_dir;
 
 /// The checkpoint of `src` to start a branch from, checked against this
 /// case's `geometry` (as written in the frames' metadata) and turbulence
 /// model (`k_epsilon`: this case carries k and epsilon).
 pub fn load_source(src: &Path, geometry: &Value, k_epsilon: bool) -> Result<RunCheckpoint> {
-    let Some(c) = RunCheckpoint::load(src)? else {
-        bail!(
-            "{}: no checkpoint to start from (a finished run keeps none; use a running or interrupted one)",
-            src.join(FILE).display()
-        );
+    let c = match RunCheckpoint::load(src)? {
+        Some(c) => c,
+        None => match RunCheckpoint::load_file(&src.join(FINAL))? {
+            Some(c) => c,
+            None => bail!(
+                "{}: no checkpoint to start from (a finished run keeps its last state only with --keep-final-state)",
+                src.join(FILE).display()
+            ),
+        },
     };
     let (path, theirs) = source_geometry(src)?;
     if let Some(diff) = first_difference("", &theirs, geometry) {

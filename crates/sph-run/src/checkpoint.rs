@@ -19,6 +19,9 @@ const MAGIC_V2: &[u8; 8] = b"SPHCKPT2";
 
 /// File name of the checkpoint inside a run directory.
 pub const FILE: &str = "checkpoint.bin";
+/// File name of a finished run's last state (`--keep-final-state`): the
+/// same format, read by `--start-from` only (a finished run does not resume).
+pub const FINAL: &str = "final_state.bin";
 
 /// A run's checkpoint: the runner's counters and the solver state.
 #[derive(Debug, Clone, PartialEq)]
@@ -321,12 +324,22 @@ impl RunCheckpoint {
 
     /// Write to `dir/checkpoint.bin` atomically.
     pub fn save(&self, dir: &Path) -> Result<()> {
-        crate::atomic::write(&dir.join(FILE), &self.encode())
+        self.save_as(&dir.join(FILE))
+    }
+
+    /// Write to `path` atomically.
+    pub fn save_as(&self, path: &Path) -> Result<()> {
+        crate::atomic::write(path, &self.encode())
     }
 
     /// Read `dir/checkpoint.bin` (Ok(None) if there is none).
     pub fn load(dir: &Path) -> Result<Option<Self>> {
-        let path = dir.join(FILE);
+        Self::load_file(&dir.join(FILE))
+    }
+
+    /// Read `path` (Ok(None) if there is none).
+    pub fn load_file(path: &Path) -> Result<Option<Self>> {
+        let path = path.to_path_buf();
         let bytes = match std::fs::read(&path) {
             Ok(b) => b,
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),

@@ -39,6 +39,10 @@ struct Args {
     /// of this run's own comes first.
     #[arg(long, value_name = "RUN")]
     start_from: Option<PathBuf>,
+    /// At the end, keep the last state as DIR/final_state.bin, so that
+    /// branches can start from a finished run (--start-from DIR).
+    #[arg(long)]
+    keep_final_state: bool,
     /// Wall-clock minutes between checkpoints (0: only on Ctrl-C/SIGTERM).
     #[arg(long, default_value_t = 5.0, value_name = "MINUTES")]
     checkpoint_every: f64,
@@ -90,6 +94,7 @@ fn main() -> ExitCode {
         case_text,
         resume: args.resume,
         start_from: args.start_from.clone(),
+        keep_final_state: args.keep_final_state,
         checkpoint_every: (args.checkpoint_every > 0.0).then(|| Duration::from_secs_f64(60.0 * args.checkpoint_every)),
         interrupt: Some(interrupt),
     };

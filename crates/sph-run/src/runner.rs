@@ -38,6 +38,9 @@ pub struct RunOptions {
     /// Start from another run's checkpoint (a branch, see [`crate::branch`])
     /// unless `resume` finds one of this run's own.
     pub start_from: Option<PathBuf>,
+    /// At the end of a finished run, keep its last state as
+    /// `out/final_state.bin`, for branches (`start_from`).
+    pub keep_final_state: bool,
     /// Wall time between checkpoints (None: none, except on a signal).
     pub checkpoint_every: Option<Duration>,
     /// Set (by a signal handler) to stop at the next frame with a checkpoint.
@@ -56,6 +59,7 @@ impl RunOptions {
             case_text: String::new(),
             resume: false,
             start_from: None,
+            keep_final_state: false,
             checkpoint_every: Some(Duration::from_secs(300)),
             interrupt: None,
         }
@@ -205,6 +209,23 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
     let mut interrupted = false;
     let mut last_checkpoint = Instant::now();
     let mut checkpoint_written = resumed.is_some();
+    // The state after frame `frame`, with `parts` complete frame parts on
+    // disk, the loop and output wall times and the sums so far.
+    let checkpoint_of =
+        |sim: &Simulation, frame: usize, parts: u32, wall: [f64; 2], sums: [f64; 3], heads: &[(f64, f64)]| {
+            RunCheckpoint {
+                case_digest,
+                build_digest: digest(GIT_REVISION.as_bytes()),
+                frame: frame as u64,
+                parts,
+                loop_s: wall[0],
+                output_s: wall[1],
+                sums,
+                outflow_head: heads.to_vec(),
+                started_from: started_from.clone(),
+                solver: sim.state(),
+            }
+        };
     for k in first_frame..=n_frames {
         let start = Instant::now();
         // Every frame starts a neighbour epoch (set-up has just started the
@@ -245,19 +266,9 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
                 b.checkpoint()?;
             }
             output_time += start.elapsed();
-            RunCheckpoint {
-                case_digest,
-                build_digest: digest(GIT_REVISION.as_bytes()),
-                frame: k as u64,
-                parts,
-                loop_s: loop_time.as_secs_f64(),
-                output_s: output_time.as_secs_f64(),
-                sums: [particle_sum, image_sum, particle_steps],
-                outflow_head: outflow_head.clone(),
-                started_from: started_from.clone(),
-                solver: sim.state(),
-            }
-            .save(&opts.out)?;
+            let wall = [loop_time, output_time].map(|d| d.as_secs_f64());
+            let sums = [particle_sum, image_sum, particle_steps];
+            checkpoint_of(&sim, k, parts, wall, sums, &outflow_head).save(&opts.out)?;
             checkpoint_written = true;
             last_checkpoint = Instant::now();
             if interrupted {
@@ -284,6 +295,12 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
         if checkpoint_written {
             let _ = std::fs::remove_file(opts.out.join(crate::checkpoint::FILE));
             checkpoint_written = false;
+        }
+        if opts.keep_final_state && stop.is_none() {
+            let wall = [loop_time, output_time].map(|d| d.as_secs_f64());
+            let sums = [particle_sum, image_sum, particle_steps];
+            checkpoint_of(&sim, n_frames, 0, wall, sums, &outflow_head)
+                .save_as(&opts.out.join(crate::checkpoint::FINAL))?;
         }
     }
     if let Some(v) = vtk {

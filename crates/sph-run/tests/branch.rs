@@ -142,6 +142,28 @@ fn a_branch_of_the_same_case_continues_its_source_to_the_bit() {
     );
     // an end before the start,
     refused("cases/T1.toml", &["--set", "time.end=0.05"], &source, "at or past it");
-    // a finished run (no checkpoint).
+    // a finished run that kept no state.
     refused("cases/T1.toml", &end, &full, "no checkpoint to start from");
+
+    // A finished run that kept its last state: a branch from its end
+    // carries on where a longer run goes.
+    let (short, on) = (dir.path().join("short"), dir.path().join("on"));
+    // (0.25 s = 5 x 0.05 s to the bit: an end that is not a whole number
+    // of frame intervals in floating point ends one ulp off the longer
+    // run's frame time, and the last step with it.)
+    let mut c = command("cases/T1.toml", &short, &["--set", "time.end=0.25"]);
+    c.arg("--keep-final-state");
+    assert!(run(c).status.success());
+    assert!(short.join("final_state.bin").exists() && !short.join("checkpoint.bin").exists());
+    let mut c = command("cases/T1.toml", &on, &end);
+    c.arg("--start-from").arg(&short);
+    let o = run(c);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let on = read_frames(&on.join("frames.parquet")).unwrap();
+    assert!((on[0].t - 0.3).abs() < 1e-9, "{}", on[0].t);
+    let last = &a[a.len() - on.len()..];
+    assert!(
+        last.iter().zip(&on).all(|(x, y)| same(x, y)),
+        "a branch from the end differs"
+    );
 }
