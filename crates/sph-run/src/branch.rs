@@ -7,70 +7,90 @@
 //! paying for the spin-up again: the study's T1 at 0.005 m past 40 s with
 //! another closure, say.
 //!
-//! The geometry must be the source's to the bit (walls, channel, spacing,
-//! smoothing length: the `geometry` key of its frames' metadata against this
-//! case's), or the particles would sit in another channel; a k-epsilon branch
-//! needs a source that carried k and epsilon. A branch of the same case as its
+//! The geometry must be the source's to the bit (walls, channel, bounds:
+//! the `geometry` key of its frames' metadata against this case's), and so
+//! must the `[particles]` table (spacing, h / spacing: from the source's
+//! case text in the same metadata), or the particles would sit in another
+//! channel or carry another mass; a k-epsilon branch needs a source that
+//! carried k and epsilon; the branch must end after it starts. A branch of the same case as its
 //! source continues it exactly as `--resume` would (test
 //! `tests/branch.rs`).
 
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
+use std::fs::File;
+
+use parquet::file::reader::{FileReader, SerializedFileReader};
 use serde_json::Value;
 use sph_core::StepStats;
 
+use crate::case::{Case, TurbulenceModel};
 use crate::checkpoint::{RunCheckpoint, FILE, FINAL};
 use crate::parted::parts_dir;
 
-/// The checkpoint of `src` to start a branch from, checked against this
-/// case's `geometry` (as written in the frames' metadata) and turbulence
-/// model (`k_epsilon`: this case carries k and epsilon).
-pub fn load_source(src: &Path, geometry: &Value, k_epsilon: bool) -> Result<RunCheckpoint> {
-    let c = match RunCheckpoint::load(src)? {
-        Some(c) => c,
+/// The checkpoint of `src` to start a branch of `case` from (its
+/// `started_from` and `first_frame` set for this run), checked against
+/// this case's `geometry` (as written in the frames' metadata), particles,
+/// turbulence model and end.
+pub fn load_source(src: &Path, case: &Case, geometry: &Value) -> Result<RunCheckpoint> {
+    let (file, found) = match RunCheckpoint::load(src)? {
+        Some(c) => (src.join(FILE), c),
         None => match RunCheckpoint::load_file(&src.join(FINAL))? {
-            Some(c) => c,
+            Some(c) => (src.join(FINAL), c),
             None => bail!(
                 "{}: no checkpoint to start from (a finished run keeps its last state only with --keep-final-state)",
                 src.join(FILE).display()
             ),
         },
     };
-    let (path, theirs) = source_geometry(src)?;
-    if let Some(diff) = first_difference("", &theirs, geometry) {
+    let mut c = found;
+    let (path, theirs) = source_metadata(src)?;
+    let here = serde_json::json!({ "geometry": geometry, "particles": serde_json::to_value(&case.particles)? });
+    if let Some(diff) = first_difference("", &theirs, &here) {
         bail!(
-            "{}: geometry key {diff}: a branch must keep its source's walls, channel and spacing",
+            "{}: {diff}: a branch must keep its source's walls, channel and particles",
             path.display()
         );
     }
-    if k_epsilon {
+    if case.turbulence.model == TurbulenceModel::KEpsilon {
         let p = &c.solver.particles;
-        let carried = (0..p.n_real).all(|i| p.k[i] > 0.0 && p.eps[i] > 0.0);
-        if !carried {
+        if !(0..p.n_real).all(|i| p.k[i] > 0.0 && p.eps[i] > 0.0) {
             bail!(
                 "{}: turbulence.model = \"k_epsilon\": the source carried no k and epsilon (start k-epsilon from t = 0)",
-                src.join(FILE).display()
+                file.display()
             );
         }
+    }
+    let t = c.solver.time;
+    if t >= case.time.end {
+        bail!(
+            "{}: t = {t} s, at or past this case's time.end = {} s",
+            file.display(),
+            case.time.end
+        );
     }
     // The branch's run.json counts its own particles created and removed,
     // wall contacts and extremes (the source's are in its own); the step
     // count goes on, as it paces the every-n-steps passes (pressure
     // smoothing, density relaxation).
-    let mut c = c;
     c.solver.stats = StepStats {
         steps: c.solver.stats.steps,
         ..StepStats::default()
     };
     c.solver.open.created = 0;
     c.solver.open.removed = 0;
+    let shown = std::path::absolute(src).unwrap_or_else(|_| src.to_path_buf());
+    c.started_from = Some(format!("{} at t = {t} s", shown.display()));
+    // This run's frames start after t, at this case's interval.
+    c.first_frame = (t / case.output.interval + 1e-6).floor() as u64 + 1;
     Ok(c)
 }
 
-/// The `geometry` metadata of `src`'s frames: frames.parquet if the run
-/// has finished writing it, else the first of its parts.
-fn source_geometry(src: &Path) -> Result<(PathBuf, Value)> {
+/// The `geometry` and the case's `particles` table from the metadata of
+/// `src`'s frames (frames.parquet if the run has finished writing it, else
+/// the first of its parts), as `{"geometry": .., "particles": ..}`.
+fn source_metadata(src: &Path) -> Result<(PathBuf, Value)> {
     let file = src.join("frames.parquet");
     let path = if file.exists() {
         file
@@ -90,22 +110,27 @@ fn source_geometry(src: &Path) -> Result<(PathBuf, Value)> {
             ),
         }
     };
-    let reader = parquet::file::serialized_reader::SerializedFileReader::new(
-        std::fs::File::open(&path).with_context(|| format!("{}: cannot open", path.display()))?,
-    )
-    .with_context(|| format!("{}: not a Parquet file", path.display()))?;
-    use parquet::file::reader::FileReader;
-    let text = reader
-        .metadata()
-        .file_metadata()
-        .key_value_metadata()
-        .and_then(|kv| kv.iter().find(|k| k.key == "geometry"))
-        .and_then(|k| k.value.clone());
-    let Some(text) = text else {
-        bail!("{}: metadata key geometry: missing", path.display());
+    let reader =
+        SerializedFileReader::new(File::open(&path).with_context(|| format!("{}: cannot open", path.display()))?)
+            .with_context(|| format!("{}: not a Parquet file", path.display()))?;
+    let key = |name: &str| -> Result<String> {
+        let value = reader
+            .metadata()
+            .file_metadata()
+            .key_value_metadata()
+            .and_then(|kv| kv.iter().find(|k| k.key == name))
+            .and_then(|k| k.value.clone());
+        value.with_context(|| format!("{}: metadata key {name}: missing", path.display()))
     };
-    let value = serde_json::from_str(&text).with_context(|| format!("{}: metadata key geometry", path.display()))?;
-    Ok((path, value))
+    let geometry: Value = serde_json::from_str(&key("geometry")?)
+        .with_context(|| format!("{}: metadata key geometry", path.display()))?;
+    let case: toml::Value =
+        toml::from_str(&key("case")?).with_context(|| format!("{}: metadata key case", path.display()))?;
+    let particles = serde_json::to_value(case.get("particles"))?;
+    Ok((
+        path,
+        serde_json::json!({ "geometry": geometry, "particles": particles }),
+    ))
 }
 
 /// The first place where `a` (the source's) and `b` (this case's) differ,
@@ -128,7 +153,10 @@ fn first_difference(at: &str, a: &Value, b: &Value) -> Option<String> {
                 (u, v) => Some(format!("{}: {} there, {} here", join(k), shown(u), shown(v))),
             })
         }
-        (Value::Array(x), Value::Array(y)) if x.len() == y.len() => x
+        (Value::Array(x), Value::Array(y)) if x.len() != y.len() => {
+            Some(format!("{at}: {} entries there, {} here", x.len(), y.len()))
+        }
+        (Value::Array(x), Value::Array(y)) => x
             .iter()
             .zip(y)
             .enumerate()

@@ -11,9 +11,11 @@ use std::path::Path;
 use anyhow::{bail, Context, Result};
 use sph_core::{Kind, OpenState, ParticleInit, Particles, SolverState, StepStats, Vec2};
 
-const MAGIC: &[u8; 8] = b"SPHCKPT4";
-/// The previous formats, still read: version 3 without `started_from` (read
-/// as None), version 2 also without `max_density_deviation` (read as 0).
+const MAGIC: &[u8; 8] = b"SPHCKPT5";
+/// The previous formats, still read: version 4 without `first_frame` (read
+/// as 0), version 3 also without `started_from` (read as None), version 2
+/// also without `max_density_deviation` (read as 0).
+const MAGIC_V4: &[u8; 8] = b"SPHCKPT4";
 const MAGIC_V3: &[u8; 8] = b"SPHCKPT3";
 const MAGIC_V2: &[u8; 8] = b"SPHCKPT2";
 
@@ -33,6 +35,8 @@ pub struct RunCheckpoint {
     pub build_digest: u64,
     /// Index of the last frame written.
     pub frame: u64,
+    /// Index of this run's first frame: 0, or past it for a branch.
+    pub first_frame: u64,
     /// Complete frame parts on disk.
     pub parts: u32,
     /// Wall time of the step loop so far [s].
@@ -177,13 +181,13 @@ impl RunCheckpoint {
         o.f64(self.output_s);
         self.sums.iter().for_each(|&x| o.f64(x));
         o.f64s(&self.outflow_head.iter().flat_map(|&(a, b)| [a, b]).collect::<Vec<_>>());
-        match &self.started_from {
-            None => o.u64(0),
-            Some(text) => {
-                o.u64(text.len() as u64 + 1);
-                o.0.extend_from_slice(text.as_bytes());
-            }
+        // started_from: a presence flag, then the length and the UTF-8 bytes.
+        o.u64(self.started_from.is_some() as u64);
+        if let Some(text) = &self.started_from {
+            o.u64(text.len() as u64);
+            o.0.extend_from_slice(text.as_bytes());
         }
+        o.u64(self.first_frame);
         let s = &self.solver;
         o.f64(s.time);
         let st = &s.stats;
@@ -227,16 +231,16 @@ impl RunCheckpoint {
 
     /// Parse (None for the reason it is not a valid checkpoint).
     pub fn decode(bytes: &[u8]) -> Result<Self> {
-        let version = match bytes.get(..8) {
-            _ if bytes.len() < MAGIC.len() + 8 => 0,
-            Some(m) if m == MAGIC => 4,
-            Some(m) if m == MAGIC_V3 => 3,
-            Some(m) if m == MAGIC_V2 => 2,
-            _ => 0,
-        };
-        if version == 0 {
-            bail!("not a checkpoint (bad magic)");
+        if bytes.len() < MAGIC.len() + 8 {
+            bail!("not a checkpoint (too short)");
         }
+        let version = match &bytes[..8] {
+            m if m == MAGIC => 5,
+            m if m == MAGIC_V4 => 4,
+            m if m == MAGIC_V3 => 3,
+            m if m == MAGIC_V2 => 2,
+            _ => bail!("not a checkpoint (bad magic)"),
+        };
         let (body, tail) = bytes.split_at(bytes.len() - 8);
         if digest(body) != u64::from_le_bytes(tail.try_into()?) {
             bail!("checksum mismatch (truncated or damaged)");
@@ -251,10 +255,19 @@ impl RunCheckpoint {
         let sums = [i.f64()?, i.f64()?, i.f64()?];
         let heads = i.f64s()?;
         let outflow_head = heads.chunks(2).map(|c| (c[0], c[1])).collect();
-        let started_from = match if version >= 4 { i.u64()? } else { 0 } {
-            0 => None,
-            n => Some(String::from_utf8(i.take(n as usize - 1)?.to_vec()).context("started_from: not UTF-8")?),
+        let started_from = match version {
+            5 if i.u64()? == 1 => {
+                let n = i.len()?;
+                Some(String::from_utf8(i.take(n)?.to_vec()).context("started_from: not UTF-8")?)
+            }
+            // Version 4 wrote the length + 1, 0 for none.
+            4 => match i.u64()? {
+                0 => None,
+                n => Some(String::from_utf8(i.take(n as usize - 1)?.to_vec()).context("started_from: not UTF-8")?),
+            },
+            _ => None,
         };
+        let first_frame = if version >= 5 { i.u64()? } else { 0 };
         let time = i.f64()?;
         let mut u = [0u64; 7];
         for v in &mut u {
@@ -300,6 +313,7 @@ impl RunCheckpoint {
             case_digest,
             build_digest,
             frame,
+            first_frame,
             parts,
             loop_s,
             output_s,
@@ -339,15 +353,14 @@ impl RunCheckpoint {
 
     /// Read `path` (Ok(None) if there is none).
     pub fn load_file(path: &Path) -> Result<Option<Self>> {
-        let path = path.to_path_buf();
-        let bytes = match std::fs::read(&path) {
+        let bytes = match std::fs::read(path) {
             Ok(b) => b,
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
             Err(e) => return Err(e).with_context(|| format!("{}: cannot read", path.display())),
         };
         Self::decode(&bytes)
             .map(Some)
-            .with_context(|| format!("{}: cannot resume", path.display()))
+            .with_context(|| format!("{}: not a usable checkpoint", path.display()))
     }
 }
 
@@ -360,6 +373,7 @@ mod tests {
             case_digest: 42,
             build_digest: 43,
             frame: 7,
+            first_frame: 3,
             parts: 2,
             loop_s: 1.5,
             output_s: 0.25,
@@ -418,22 +432,36 @@ mod tests {
         assert_eq!(RunCheckpoint::decode(&plain.encode()).unwrap(), plain);
     }
 
-    /// A version-3 file (the study's runs of session 14 write them) reads
-    /// as the same checkpoint without `started_from`.
+    /// Version-3 files (the study's runs of session 14 write them) and
+    /// version-4 ones (session 17's first branches) read as the same
+    /// checkpoint without the fields they lack.
     #[test]
-    fn version_3_files_are_read() {
+    fn older_versions_are_read() {
         let c = RunCheckpoint {
             started_from: None,
+            first_frame: 0,
             ..sample()
         };
-        let v4 = c.encode();
-        // v3 = v4 without the started_from field (one u64 after the heads).
+        let v5 = c.encode();
+        // After the heads: v5 has the flag 0 and first_frame 0 (two u64),
+        // v4 a single 0 (no started_from), v3 nothing.
         let at = 8 + 8 * 9 + 8 * (1 + 2 * c.outflow_head.len());
-        assert_eq!(&v4[at..at + 8], &0u64.to_le_bytes());
-        let mut v3 = [MAGIC_V3.as_slice(), &v4[8..at], &v4[at + 8..v4.len() - 8]].concat();
-        let sum = digest(&v3);
-        v3.extend_from_slice(&sum.to_le_bytes());
-        assert_eq!(RunCheckpoint::decode(&v3).unwrap(), c);
+        assert_eq!(&v5[at..at + 16], &[0u8; 16]);
+        let with = |magic: &[u8; 8], middle: &[u8]| {
+            let mut b = [magic.as_slice(), &v5[8..at], middle, &v5[at + 16..v5.len() - 8]].concat();
+            let sum = digest(&b);
+            b.extend_from_slice(&sum.to_le_bytes());
+            b
+        };
+        assert_eq!(RunCheckpoint::decode(&with(MAGIC_V3, &[])).unwrap(), c);
+        assert_eq!(RunCheckpoint::decode(&with(MAGIC_V4, &[0u8; 8])).unwrap(), c);
+        let text = "runs/T1 at t = 0.5 s";
+        let v4_from = [(text.len() as u64 + 1).to_le_bytes().as_slice(), text.as_bytes()].concat();
+        let branched = RunCheckpoint {
+            started_from: Some(text.to_string()),
+            ..c.clone()
+        };
+        assert_eq!(RunCheckpoint::decode(&with(MAGIC_V4, &v4_from)).unwrap(), branched);
     }
 
     #[test]

@@ -33,10 +33,11 @@ struct Args {
     /// Carry on from DIR/checkpoint.bin (start at t = 0 if there is none).
     #[arg(long)]
     resume: bool,
-    /// Start from the checkpoint of another run, RUN/checkpoint.bin (a
-    /// branch): its particles, open-boundary state and time, this case's
-    /// numerics. The geometry must be the same. With --resume, a checkpoint
-    /// of this run's own comes first.
+    /// Start from the checkpoint of another run, RUN/checkpoint.bin, or the
+    /// last state of a finished one, RUN/final_state.bin (a branch): its
+    /// particles, open-boundary state and time, this case's numerics. The
+    /// geometry and [particles] must be the same. With --resume, a
+    /// checkpoint of this run's own comes first.
     #[arg(long, value_name = "RUN")]
     start_from: Option<PathBuf>,
     /// At the end, keep the last state as DIR/final_state.bin, so that

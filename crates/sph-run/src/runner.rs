@@ -89,7 +89,6 @@ pub fn run_case(case: &Case, opts: &RunOptions) -> Result<RunOutcome> {
 
 fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutcome> {
     let setup_start = Instant::now();
-    std::fs::create_dir_all(&opts.out).with_context(|| format!("{}: cannot create", opts.out.display()))?;
     let built = build_scene(case);
     let geometry = built.geometry.clone();
     let case_digest = digest(opts.case_text.as_bytes());
@@ -111,6 +110,13 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
                 opts.out.display()
             );
         }
+        if opts.start_from.is_some() && opts.progress {
+            eprintln!(
+                "{}: resuming the checkpoint in {}; --start-from is for its start only",
+                case.name,
+                opts.out.display()
+            );
+        }
     } else if opts.resume && opts.progress && opts.start_from.is_none() {
         eprintln!(
             "{}: no checkpoint in {}; starting at t = 0",
@@ -122,11 +128,15 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
     let branched = match (&resumed, &opts.start_from) {
         (None, Some(src)) => Some(crate::branch::load_source(
             src,
+            case,
             &serde_json::from_str(&geometry_text)?,
-            case.turbulence.model == TurbulenceModel::KEpsilon,
         )?),
         _ => None,
     };
+    // Checked: nothing is written before here. A kept final state belongs
+    // to the run this one replaces.
+    std::fs::create_dir_all(&opts.out).with_context(|| format!("{}: cannot create", opts.out.display()))?;
+    let _ = std::fs::remove_file(opts.out.join(crate::checkpoint::FINAL));
     let mut sim = match resumed.as_ref().or(branched.as_ref()) {
         Some(c) => Simulation::resume(built.scene, &c.solver),
         None => Simulation::new(built.scene),
@@ -139,31 +149,24 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
         ("git_revision".to_string(), GIT_REVISION.to_string()),
         ("geometry".to_string(), geometry_text),
     ];
-    let started_from = match (&branched, &opts.start_from) {
-        (Some(_), Some(src)) => Some(format!("{} at t = {} s", src.display(), sim.time())),
-        _ => resumed.as_ref().and_then(|c| c.started_from.clone()),
-    };
+    let start = resumed.as_ref().or(branched.as_ref());
+    let started_from = start.and_then(|c| c.started_from.clone());
+    let this_first_frame = start.map_or(0, |c| c.first_frame as usize);
     if let Some(from) = &started_from {
-        if sim.time() >= case.time.end {
-            anyhow::bail!(
-                "{}: time.end = {} s: the branch starts at t = {} s, at or past it",
-                case.name,
-                case.time.end,
-                sim.time()
-            );
-        }
         metadata.push(("started_from".to_string(), from.clone()));
     }
     let turbulence = TurbulenceColumns {
         nu_t: case.turbulence.model != TurbulenceModel::None,
         k_eps: case.turbulence.model == TurbulenceModel::KEpsilon,
     };
-    // A branch writes its frames from the source's next one on.
-    let (first_frame, keep_parts, frames_on_disk) = match (&resumed, &branched) {
-        (Some(c), _) => (c.frame as usize + 1, c.parts, c.frame as usize + 1),
-        (None, Some(_)) => ((sim.time() / case.output.interval + 1e-6).floor() as usize + 1, 0, 0),
-        (None, None) => (0, 0, 0),
+    // The next frame to write, the parts to keep and the frames they hold
+    // (a branch writes from its own first frame, past 0, on).
+    let (first_frame, keep_parts) = match (&resumed, &branched) {
+        (Some(c), _) => (c.frame as usize + 1, c.parts),
+        (None, Some(c)) => (c.first_frame as usize, 0),
+        (None, None) => (0, 0),
     };
+    let frames_on_disk = first_frame - this_first_frame;
     let mut frames = FrameWriter::create(
         &opts.out.join("frames.parquet"),
         metadata,
@@ -174,11 +177,14 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
     let mut bed = if built.bed_stations.is_empty() {
         None
     } else {
-        let metadata = vec![
+        let mut metadata = vec![
             ("case_name".to_string(), case.name.clone()),
             ("git_revision".to_string(), GIT_REVISION.to_string()),
             ("geometry".to_string(), serde_json::to_string(&geometry)?),
         ];
+        if let Some(from) = &started_from {
+            metadata.push(("started_from".to_string(), from.clone()));
+        }
         Some(BedWriter::create(
             &opts.out.join("bed.parquet"),
             metadata,
@@ -189,7 +195,7 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
     let mut vtk = if opts.vtk {
         Some(VtkSeries::new(
             &opts.out,
-            first_frame,
+            this_first_frame..first_frame,
             case.output.interval,
             case.time.end,
         )?)
@@ -217,6 +223,7 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
                 case_digest,
                 build_digest: digest(GIT_REVISION.as_bytes()),
                 frame: frame as u64,
+                first_frame: this_first_frame as u64,
                 parts,
                 loop_s: wall[0],
                 output_s: wall[1],

@@ -15,12 +15,13 @@ pub struct VtkSeries {
 }
 
 impl VtkSeries {
-    /// Frames go to `dir/vtk/`; a resumed run starts at frame `first`
-    /// (frames before it, at `interval` up to `end`, are already there).
-    pub fn new(dir: &Path, first: usize, interval: f64, end: f64) -> Result<Self> {
+    /// Frames go to `dir/vtk/`; the frames `written` (at `interval` up to
+    /// `end`) are already there: a resumed run's, from 0 or from a branch's
+    /// first frame on.
+    pub fn new(dir: &Path, written: std::ops::Range<usize>, interval: f64, end: f64) -> Result<Self> {
         let dir = dir.join("vtk");
         std::fs::create_dir_all(&dir).with_context(|| format!("{}: cannot create", dir.display()))?;
-        let entries = (0..first)
+        let entries = written
             .map(|k| ((k as f64 * interval).min(end), frame_name(k)))
             .collect();
         Ok(Self {

@@ -38,6 +38,14 @@ fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).trim().to_string()
 }
 
+/// The value of key `name` in the Parquet metadata of `path`.
+fn metadata(path: &Path, name: &str) -> Option<String> {
+    use parquet::file::reader::{FileReader, SerializedFileReader};
+    let reader = SerializedFileReader::new(std::fs::File::open(path).unwrap()).unwrap();
+    let kv = reader.metadata().file_metadata().key_value_metadata()?.clone();
+    kv.into_iter().find(|k| k.key == name).and_then(|k| k.value)
+}
+
 fn same(a: &Frame, b: &Frame) -> bool {
     a.t == b.t && a.id == b.id && a.x == b.x && a.y == b.y && a.u == b.u && a.v == b.v && a.p == b.p && a.rho == b.rho
 }
@@ -93,7 +101,19 @@ fn a_branch_of_the_same_case_continues_its_source_to_the_bit() {
     let info: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(branch.join("run.json")).unwrap()).unwrap();
     let from = info["started_from"].as_str().unwrap();
-    assert!(from.contains("source at t = "), "{from}");
+    assert_eq!(
+        from,
+        format!("{} at t = {t0} s", std::path::absolute(&source).unwrap().display())
+    );
+    assert_eq!(
+        metadata(&branch.join("frames.parquet"), "started_from").as_deref(),
+        Some(from)
+    );
+    assert_eq!(
+        metadata(&branch.join("bed.parquet"), "started_from").as_deref(),
+        Some(from)
+    );
+    assert_eq!(info["frames"].as_u64(), Some(b.len() as u64));
     // The steps count from the source's start: the same as the run's.
     let steps = |dir: &Path| {
         let info: serde_json::Value =
@@ -101,6 +121,31 @@ fn a_branch_of_the_same_case_continues_its_source_to_the_bit() {
         info["steps"].as_u64().unwrap()
     };
     assert_eq!(steps(&branch), steps(&full));
+
+    // A branch killed after a checkpoint of its own and resumed ends with
+    // the same frames, and counts them right.
+    let killed = dir.path().join("killed");
+    let mut c = command(
+        "cases/T1.toml",
+        &killed,
+        &["--set", "time.end=0.5", "--checkpoint-every", "0.0001"],
+    );
+    let mut child = c.arg("--start-from").arg(&source).spawn().unwrap();
+    let own = || RunCheckpoint::load(&killed).ok().flatten().map(|c| c.solver.time);
+    while own().is_none_or(|t| t < t0 + 0.1) && Instant::now() < deadline + Duration::from_secs(120) {
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let mut c = command("cases/T1.toml", &killed, &["--set", "time.end=0.5", "--resume"]);
+    c.arg("--start-from").arg(&source);
+    assert!(run(c).status.success());
+    let k = read_frames(&killed.join("frames.parquet")).unwrap();
+    assert!(k.len() == b.len() && k.iter().zip(&b).all(|(x, y)| same(x, y)));
+    let info: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(killed.join("run.json")).unwrap()).unwrap();
+    assert_eq!(info["frames"].as_u64(), Some(b.len() as u64));
+    assert_eq!(info["started_from"].as_str(), Some(from));
 
     // Another artificial viscosity: the same start, then another flow.
     let other = dir.path().join("other");
@@ -131,7 +176,7 @@ fn a_branch_of_the_same_case_continues_its_source_to_the_bit() {
         "cases/T1.toml",
         &["--set", "time.end=0.5", "--set", "scene.step_x=0.6"],
         &source,
-        "geometry key",
+        "geometry.channel.step_x: 0.5 there, 0.6 here",
     );
     // k-epsilon from a mixing-length flow,
     refused(
@@ -141,9 +186,28 @@ fn a_branch_of_the_same_case_continues_its_source_to_the_bit() {
         "no k and epsilon",
     );
     // an end before the start,
-    refused("cases/T1.toml", &["--set", "time.end=0.05"], &source, "at or past it");
+    refused(
+        "cases/T1.toml",
+        &["--set", "time.end=0.05"],
+        &source,
+        "at or past this case's time.end = 0.05 s",
+    );
     // a finished run that kept no state.
     refused("cases/T1.toml", &end, &full, "no checkpoint to start from");
+
+    // With VTK: the series lists the branch's frames, every one on disk.
+    let vtk = dir.path().join("vtk");
+    let mut c = command("cases/T1.toml", &vtk, &end);
+    c.arg("--start-from").arg(&source).arg("--vtk");
+    assert!(run(c).status.success());
+    let pvd = std::fs::read_to_string(vtk.join("frames.pvd")).unwrap();
+    let files: Vec<&str> = pvd
+        .split("file=\"")
+        .skip(1)
+        .map(|r| r.split('"').next().unwrap())
+        .collect();
+    assert_eq!(files.len(), b.len());
+    assert!(files.iter().all(|f| vtk.join(f).exists()), "{files:?}");
 
     // A finished run that kept its last state: a branch from its end
     // carries on where a longer run goes.
@@ -165,5 +229,51 @@ fn a_branch_of_the_same_case_continues_its_source_to_the_bit() {
     assert!(
         last.iter().zip(&on).all(|(x, y)| same(x, y)),
         "a branch from the end differs"
+    );
+}
+
+/// A scene whose geometry does not hold h (a dam break): the `[particles]`
+/// table of the source's case is checked all the same.
+#[test]
+fn a_branch_with_another_smoothing_length_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let (source, branch) = (dir.path().join("source"), dir.path().join("branch"));
+    let dam = |out: &Path, spacing: &str, extra: &[&str]| {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_sph-run"));
+        c.arg(root().join("cases/validation/dam_break.toml"))
+            .arg("--out")
+            .arg(out)
+            .arg("-q");
+        for s in [spacing, "time.end=0.02", "output.interval=0.01"] {
+            c.arg("--set").arg(s);
+        }
+        c.args(extra);
+        run(c)
+    };
+    assert!(dam(&source, "particles.spacing=0.01143", &["--keep-final-state"])
+        .status
+        .success());
+    let again = dam(
+        &branch,
+        "particles.spacing=0.01143",
+        &["--start-from", source.to_str().unwrap(), "--set", "time.end=0.04"],
+    );
+    assert!(again.status.success(), "{}", stderr(&again));
+    let o = dam(
+        &branch,
+        "particles.spacing=0.01143",
+        &[
+            "--start-from",
+            source.to_str().unwrap(),
+            "--set",
+            "time.end=0.04",
+            "--set",
+            "particles.h_over_spacing=1.3",
+        ],
+    );
+    let e = stderr(&o);
+    assert!(
+        !o.status.success() && e.contains("particles.h_over_spacing: 1.5 there, 1.3 here"),
+        "{e}"
     );
 }
