@@ -12,29 +12,28 @@
 //! must the `[particles]` table (spacing, h / spacing: from the source's
 //! case text in the same metadata), or the particles would sit in another
 //! channel or carry another mass; a k-epsilon branch needs a source that
-//! carried k and epsilon; the branch must end after it starts. A branch of the same case as its
-//! source continues it exactly as `--resume` would (test
-//! `tests/branch.rs`).
+//! carried k and epsilon; the branch must end after it starts. A branch of
+//! the same case as its source continues it exactly as `--resume` would
+//! (test `tests/branch.rs`).
 
+use std::fs::File;
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
-use std::fs::File;
-
 use parquet::file::reader::{FileReader, SerializedFileReader};
 use serde_json::Value;
 use sph_core::StepStats;
 
 use crate::case::{Case, TurbulenceModel};
 use crate::checkpoint::{RunCheckpoint, FILE, FINAL};
-use crate::parted::parts_dir;
+use crate::parted::{part_path, parts_dir};
 
 /// The checkpoint of `src` to start a branch of `case` from (its
 /// `started_from` and `first_frame` set for this run), checked against
 /// this case's `geometry` (as written in the frames' metadata), particles,
 /// turbulence model and end.
 pub fn load_source(src: &Path, case: &Case, geometry: &Value) -> Result<RunCheckpoint> {
-    let (file, found) = match RunCheckpoint::load(src)? {
+    let (file, mut c) = match RunCheckpoint::load(src)? {
         Some(c) => (src.join(FILE), c),
         None => match RunCheckpoint::load_file(&src.join(FINAL))? {
             Some(c) => (src.join(FINAL), c),
@@ -44,7 +43,6 @@ pub fn load_source(src: &Path, case: &Case, geometry: &Value) -> Result<RunCheck
             ),
         },
     };
-    let mut c = found;
     let (path, theirs) = source_metadata(src)?;
     let here = serde_json::json!({ "geometry": geometry, "particles": serde_json::to_value(&case.particles)? });
     if let Some(diff) = first_difference("", &theirs, &here) {
@@ -89,30 +87,19 @@ pub fn load_source(src: &Path, case: &Case, geometry: &Value) -> Result<RunCheck
 
 /// The `geometry` and the case's `particles` table from the metadata of
 /// `src`'s frames (frames.parquet if the run has finished writing it, else
-/// the first of its parts), as `{"geometry": .., "particles": ..}`.
+/// its first part: a run with a checkpoint has closed it), as
+/// `{"geometry": .., "particles": ..}`.
 fn source_metadata(src: &Path) -> Result<(PathBuf, Value)> {
     let file = src.join("frames.parquet");
     let path = if file.exists() {
         file
     } else {
-        let dir = parts_dir(&file);
-        let mut parts: Vec<PathBuf> = std::fs::read_dir(&dir)
-            .with_context(|| format!("{}: no frames to read the source's geometry from", dir.display()))?
-            .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|p| p.extension().is_some_and(|x| x == "parquet"))
-            .collect();
-        parts.sort();
-        match parts.into_iter().next() {
-            Some(p) => p,
-            None => bail!(
-                "{}: no complete frame part to read the source's geometry from",
-                dir.display()
-            ),
-        }
+        part_path(&parts_dir(&file), 0)
     };
+    let opened = File::open(&path)
+        .with_context(|| format!("{}: no frames to read the source's geometry from", path.display()))?;
     let reader =
-        SerializedFileReader::new(File::open(&path).with_context(|| format!("{}: cannot open", path.display()))?)
-            .with_context(|| format!("{}: not a Parquet file", path.display()))?;
+        SerializedFileReader::new(opened).with_context(|| format!("{}: not a Parquet file", path.display()))?;
     let key = |name: &str| -> Result<String> {
         let value = reader
             .metadata()

@@ -30,7 +30,8 @@ pub fn parts_dir(path: &Path) -> PathBuf {
     path.with_file_name(format!(".{stem}.parts"))
 }
 
-fn part_path(dir: &Path, k: u32) -> PathBuf {
+/// Part `k` of the parts in `dir` (complete once it has this name).
+pub fn part_path(dir: &Path, k: u32) -> PathBuf {
     dir.join(format!("part-{k:05}.parquet"))
 }
 

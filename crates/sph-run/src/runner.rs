@@ -124,20 +124,22 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
             opts.out.display()
         );
     }
-    let geometry_text = serde_json::to_string(&geometry)?;
     let branched = match (&resumed, &opts.start_from) {
         (None, Some(src)) => Some(crate::branch::load_source(
             src,
             case,
-            &serde_json::from_str(&geometry_text)?,
+            &serde_json::to_value(&geometry)?,
         )?),
         _ => None,
     };
+    // Where the state comes from: this run's checkpoint, a branch's source
+    // or (None) the case's initial state.
+    let start = resumed.as_ref().or(branched.as_ref());
     // Checked: nothing is written before here. A kept final state belongs
     // to the run this one replaces.
     std::fs::create_dir_all(&opts.out).with_context(|| format!("{}: cannot create", opts.out.display()))?;
     let _ = std::fs::remove_file(opts.out.join(crate::checkpoint::FINAL));
-    let mut sim = match resumed.as_ref().or(branched.as_ref()) {
+    let mut sim = match start {
         Some(c) => Simulation::resume(built.scene, &c.solver),
         None => Simulation::new(built.scene),
     }
@@ -147,9 +149,8 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
         ("case_name".to_string(), case.name.clone()),
         ("sph_run_version".to_string(), env!("CARGO_PKG_VERSION").to_string()),
         ("git_revision".to_string(), GIT_REVISION.to_string()),
-        ("geometry".to_string(), geometry_text),
+        ("geometry".to_string(), serde_json::to_string(&geometry)?),
     ];
-    let start = resumed.as_ref().or(branched.as_ref());
     let started_from = start.and_then(|c| c.started_from.clone());
     let this_first_frame = start.map_or(0, |c| c.first_frame as usize);
     if let Some(from) = &started_from {

@@ -137,6 +137,12 @@ fn a_branch_of_the_same_case_continues_its_source_to_the_bit() {
     }
     child.kill().unwrap();
     child.wait().unwrap();
+    // (Killed with a checkpoint of its own, or the resume below would only
+    // start the branch again.)
+    assert!(
+        own().is_some_and(|t| t >= t0 + 0.1),
+        "the branch wrote no checkpoint past {t0} + 0.1 s"
+    );
     let mut c = command("cases/T1.toml", &killed, &["--set", "time.end=0.5", "--resume"]);
     c.arg("--start-from").arg(&source);
     assert!(run(c).status.success());
