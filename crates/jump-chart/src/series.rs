@@ -5,7 +5,8 @@
 //! Files written into the output folder, each only when its signals exist:
 //! `pressure.svg`, `velocity_u.svg`, `velocity_v.svg` (one panel per
 //! station), `elevation.svg` (`eta_up` and `eta_down`), `toe.svg`,
-//! `jump_type.svg`.
+//! `jump_type.svg`, `drop.svg` (the roller's `circulation` beside the drop
+//! and the `face_load` of its face, against the B-jump limit's k = 1).
 
 use std::path::{Path, PathBuf};
 
@@ -96,6 +97,60 @@ fn draw_steps(area: &Area, t_range: std::ops::Range<f64>, steps: &[(f64, f64)]) 
     Ok(())
 }
 
+/// The face load of the B-jump limit (jump-probe's `face_load` unit).
+pub const B_LIMIT_FACE_LOAD: f64 = 1.0;
+
+/// The roller beside the drop and its face's load, one panel each (either
+/// may be absent), on a common time axis; the load panel carries the B-jump
+/// limit's k = 1 as a second line.
+pub fn drop_svg(title: &str, circulation: Option<&Series>, face_load: Option<&Series>) -> Result<String> {
+    let panels: Vec<&Series> = [circulation, face_load].into_iter().flatten().collect();
+    let n = panels.len().max(1) as u32;
+    let t_range = padded_range(panels.iter().flat_map(|s| s.t.iter().copied()), 0.0..1.0);
+    let limit = [(t_range.start, B_LIMIT_FACE_LOAD), (t_range.end, B_LIMIT_FACE_LOAD)];
+    render(title, (WIDTH, TITLE_HEIGHT + n * PANEL_HEIGHT), |area| {
+        for (panel, s) in area.split_evenly((panels.len().max(1), 1)).iter().zip(&panels) {
+            let pts = points(s);
+            let is_load = s.signal == "face_load";
+            let (caption, y_desc) = if is_load {
+                (
+                    "load of the drop's face, in units of the B-jump limit's (face_load)",
+                    "face load k [-]",
+                )
+            } else {
+                (
+                    "roller beside the drop: summed vorticity, < 0 clockwise (circulation)",
+                    "circulation [m^2/s]",
+                )
+            };
+            let mut lines = vec![Line {
+                label: s.signal.clone(),
+                points: &pts,
+                colour: COLOURS[0],
+            }];
+            // Zero in range: the sign of the circulation is the roller's sense.
+            let mut y_values: Vec<f64> = s.value.iter().copied().chain([0.0]).collect();
+            if is_load {
+                lines.push(Line {
+                    label: "B-jump limit, k = 1".to_string(),
+                    points: &limit,
+                    colour: COLOURS[1],
+                });
+                y_values.push(B_LIMIT_FACE_LOAD);
+            }
+            let axes = Axes {
+                caption: Some(caption.to_string()),
+                x_desc: "time t [s]",
+                y_desc,
+                x: t_range.clone(),
+                y: padded_range(y_values.into_iter(), 0.0..1.0),
+            };
+            line_panel(panel, &axes, &lines)?;
+        }
+        Ok(())
+    })
+}
+
 /// Draws every series figure of `probes` into `dir`; `prefix` starts each
 /// title (the `--title` option), `stations` picks the panels.
 pub fn write_series_figures(
@@ -164,10 +219,19 @@ pub fn write_series_figures(
         );
         written.push(write_svg(&dir.join("jump_type.svg"), &jump_type_svg(&title, kind)?)?);
     }
+    let circulation = probes.get("circulation", None);
+    let face_load = probes.get("face_load", None);
+    if circulation.is_some() || face_load.is_some() {
+        let title = titled(prefix, "the roller beside the drop and the load of its face");
+        written.push(write_svg(
+            &dir.join("drop.svg"),
+            &drop_svg(&title, circulation, face_load)?,
+        )?);
+    }
     if written.is_empty() {
         return Err(Error::NoData {
             path: probes.path.clone(),
-            what: "no series toe_x, eta_up, eta_down, p, u, v or jump_type to draw".to_string(),
+            what: "no series toe_x, eta_up, eta_down, p, u, v, jump_type, circulation or face_load to draw".to_string(),
         });
     }
     Ok(written)
@@ -209,7 +273,8 @@ mod tests {
                 "velocity_v.svg",
                 "elevation.svg",
                 "toe.svg",
-                "jump_type.svg"
+                "jump_type.svg",
+                "drop.svg"
             ]
         );
 
@@ -235,6 +300,14 @@ mod tests {
         j.assert_text("wave jump");
         // A step line has two points per sample but the first.
         assert_eq!(j.polylines().iter().filter(|&&n| n == 79).count(), 1);
+
+        let d = Svg::read(&out.join("drop.svg"));
+        d.assert_title("T1: the roller beside the drop and the load of its face");
+        d.assert_text("circulation [m^2/s]");
+        d.assert_text("face load k [-]");
+        d.assert_text("B-jump limit, k = 1");
+        // Both series with every sample (the limit is a two-point line).
+        assert_eq!(d.polylines().iter().filter(|&&n| n == 40).count(), 2);
         assert!(!out.join(".pressure.svg.partial").exists());
     }
 
@@ -244,7 +317,7 @@ mod tests {
         let probes = fixture(dir.path(), &[0.07, 0.5], 5);
         let out = dir.path().join("fig");
         let svg = write_series_figures(&probes, &out, None, Some(&[0.5])).unwrap();
-        assert_eq!(svg.len(), 6);
+        assert_eq!(svg.len(), 7);
         let p = Svg::read(&out.join("pressure.svg"));
         p.assert_title("bed pressure p at distance d from the toe (Figs 16, 18)");
         p.assert_text("d = 50 cm");

@@ -197,7 +197,8 @@ pub fn write_stats(path: &Path, rows: &[(&'static str, &'static str, Option<f64>
     );
 }
 
-/// A probes table: `toe_x`, `eta_up`, `eta_down`, `jump_type` and p, u, v
+/// A probes table: `toe_x`, `eta_up`, `eta_down`, `jump_type`,
+/// `circulation`, `face_load` and p, u, v
 /// at each of `stations`, `n` samples at 10 Hz.
 pub fn probes_rows(stations: &[f64], n: usize) -> LongRows {
     let mut rows = Vec::new();
@@ -208,6 +209,8 @@ pub fn probes_rows(stations: &[f64], n: usize) -> LongRows {
         rows.push(("eta_up", None, t, 0.07 + 0.01 * w));
         rows.push(("eta_down", None, t, 0.16 - 0.01 * w));
         rows.push(("jump_type", None, t, if w > 0.0 { 1.0 } else { 2.0 }));
+        rows.push(("circulation", None, t, -0.3 * w));
+        rows.push(("face_load", None, t, 1.2 + 0.3 * w));
         for &d in stations {
             rows.push(("p", Some(d), t, 1500.0 + 50.0 * w));
             rows.push(("u", Some(d), t, 0.4 - 0.1 * w));

@@ -5,7 +5,8 @@
 //!    fewer than half of the frames, the spin-up is lowered to the time of
 //!    the first frame of the later half (and a note says so).
 //! 2. First pass, per frame: surface profile, toe ([`crate::surface`]),
-//!    roller window and jump type ([`crate::jump_type`]). The mean toe
+//!    roller window and jump type ([`crate::jump_type`]), the drop face's
+//!    load ([`crate::face_load`]). The mean toe
 //!    position is the mean over the frames where a toe was found.
 //! 3. Stations from the mean toe `X`:
 //!    - `eta_up` at `(x_inflow + X) / 2`, `eta_down` at `X + ETA_DOWN_YT yt`,
@@ -30,6 +31,7 @@ use serde_json::json;
 
 use crate::bed_io::BedSeries;
 use crate::error::{Error, Result};
+use crate::face_load::face_load;
 use crate::field::{Field, Frame};
 use crate::frames_io::{open_frames, FrameSource};
 use crate::geometry::{Channel, GRAVITY};
@@ -57,6 +59,8 @@ pub mod signal {
     pub const U: &str = "u";
     pub const V: &str = "v";
     pub const JUMP_TYPE: &str = "jump_type";
+    pub const CIRCULATION: &str = "circulation";
+    pub const FACE_LOAD: &str = "face_load";
 }
 
 /// What to compute.
@@ -128,6 +132,8 @@ pub struct FrameState {
     pub toe_x: Option<f64>,
     pub jump_type: Option<JumpType>,
     pub roller: Option<Roller>,
+    /// The drop face's load in units of the B-jump limit's ([`crate::face_load`]).
+    pub face_load: Option<f64>,
 }
 
 /// Everything [`analyse`] found.
@@ -199,6 +205,7 @@ pub fn frame_state(frame: &Frame, channel: &Channel) -> FrameState {
         toe_x,
         jump_type: classify(toe_x, &profile, roller.as_ref(), channel),
         roller,
+        face_load: face_load(&field, channel),
     }
 }
 
@@ -280,7 +287,7 @@ pub fn analyse(source: &dyn FrameSource, channel: &Channel, options: &Options) -
     }
 
     // Pass 2: surface stations and probes.
-    let mut rows = Vec::with_capacity(states.len() * (4 + 3 * probes.len()));
+    let mut rows = Vec::with_capacity(states.len() * (6 + 3 * probes.len()));
     for s in &states {
         rows.push(ProbeRow {
             signal: signal::TOE_X,
@@ -288,13 +295,20 @@ pub fn analyse(source: &dyn FrameSource, channel: &Channel, options: &Options) -
             t: s.t,
             value: s.toe_x.unwrap_or(f64::NAN),
         });
-        if let Some(kind) = s.jump_type {
-            rows.push(ProbeRow {
-                signal: signal::JUMP_TYPE,
-                d: None,
-                t: s.t,
-                value: kind.code(),
-            });
+        let drop_signals = [
+            (signal::JUMP_TYPE, s.jump_type.map(JumpType::code)),
+            (signal::CIRCULATION, s.roller.map(|r| r.circulation)),
+            (signal::FACE_LOAD, s.face_load),
+        ];
+        for (signal, value) in drop_signals {
+            if let Some(value) = value {
+                rows.push(ProbeRow {
+                    signal,
+                    d: None,
+                    t: s.t,
+                    value,
+                });
+            }
         }
     }
     let mut gaps = vec![0usize; probes.len()];

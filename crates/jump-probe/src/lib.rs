@@ -19,6 +19,8 @@
 //! | `p` | d | Pa | bed pressure at `x = mean toe + d` |
 //! | `u`, `v` | d | m/s | velocity 0.01 m above the bed at `x = mean toe + d` |
 //! | `jump_type` | null | - | 0 = A-jump, 1 = wave jump, 2 = B-jump (absent with a flat bed) |
+//! | `circulation` | null | m^2/s | `sum vort spacing^2` over the roller window beside the drop (negative: clockwise, the wave jump's bottom roller; absent with a flat bed) |
+//! | `face_load` | null | - | the drop face's load over the B-jump limit's, `k` (absent with a flat bed) |
 //!
 //! Key-value metadata: `mean_toe_x`, `stations` (`{"eta_up": x, "eta_down": x}`),
 //! `distances` and `probe_x` (JSON arrays), `spin_up` (applied) and
@@ -55,12 +57,18 @@
 //!   face): clockwise = wave jump, anti-clockwise = B-jump, with the
 //!   near-bed velocity deciding weak cases; overall label from the
 //!   debounced state sequence — [`jump_type`].
+//! - Face load: the integral over the face's height of the pressure half a
+//!   spacing downstream of it (Shepard average of the particles on the
+//!   face's side, each pressure carried hydrostatically to the point), over
+//!   the B-jump limit's hydrostatic load from the upstream surface —
+//!   [`face_load`].
 //!
 //! Entry points: [`run`] (file to file) and [`analyse`] (any [`FrameSource`]).
 
 pub mod analysis;
 pub mod bed_io;
 pub mod error;
+pub mod face_load;
 pub mod field;
 pub mod frames_io;
 pub mod geometry;

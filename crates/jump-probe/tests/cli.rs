@@ -233,17 +233,18 @@ fn writes_the_probe_table() {
     );
     let keys: BTreeSet<(String, Option<String>)> =
         rows.iter().map(|r| (r.0.clone(), r.1.map(|d| d.to_string()))).collect();
-    let mut expected: BTreeSet<(String, Option<String>)> = ["toe_x", "eta_up", "eta_down", "jump_type"]
-        .iter()
-        .map(|s| (s.to_string(), None))
-        .collect();
+    let mut expected: BTreeSet<(String, Option<String>)> =
+        ["toe_x", "eta_up", "eta_down", "jump_type", "circulation", "face_load"]
+            .iter()
+            .map(|s| (s.to_string(), None))
+            .collect();
     for s in ["p", "u", "v"] {
         for d in ["0.07", "0.2", "0.26"] {
             expected.insert((s.to_string(), Some(d.to_string())));
         }
     }
     assert_eq!(keys, expected);
-    assert_eq!(rows.len(), 6 * (4 + 3 * 3));
+    assert_eq!(rows.len(), 6 * (6 + 3 * 3));
 
     let series = |s: &str, d: Option<f64>| -> Vec<(f64, f64)> {
         rows.iter()
@@ -263,6 +264,23 @@ fn writes_the_probe_table() {
     }
     for (_, eta) in series("eta_up", None) {
         assert!((eta - (STEP_H + Y1)).abs() < 0.1 * SPACING, "{eta}");
+    }
+    // The solid-body roller's circulation, 2 omega pi r^2 = 0.232 m^2/s
+    // (the lattice's particles in the disc, 1 % more area), with its sense.
+    let exact = 2.0 * 8.0 * std::f64::consts::PI * 0.068_f64.powi(2);
+    for ((_, gamma), kind) in series("circulation", None).iter().zip(&kinds) {
+        let sense = if *kind == 1.0 { -1.0 } else { 1.0 };
+        assert!(
+            (gamma - sense * exact).abs() < 0.03 * exact,
+            "{gamma} against {}",
+            sense * exact
+        );
+    }
+    // The face under the still tailwater loaded hydrostatically from its
+    // surface: k = (yt s - s^2 / 2) / (s (2 y1 + s) / 2).
+    let k = (YT * STEP_H - STEP_H * STEP_H / 2.0) / (STEP_H * (2.0 * Y1 + STEP_H) / 2.0);
+    for (_, load) in series("face_load", None) {
+        assert!((load - k).abs() < 1e-9 * k, "{load} against {k}");
     }
     // Hydrostatic bed pressure below the tailwater.
     for (_, p) in series("p", Some(0.2)) {

@@ -89,6 +89,7 @@ mod tests {
                 ("peak_f", "eta_up", None, 0.0987),
                 ("A2/A1", "eta_up", None, 0.11),
                 ("mean", "eta_down", None, 0.1702),
+                ("mean", "face_load", None, 1.38),
                 ("r(p,u)", "p,u", Some(0.07), -0.7),
                 ("r(p,v)", "p,v", Some(0.07), f64::NAN),
                 ("peak_f", "p", Some(0.26), 0.1),
@@ -142,6 +143,8 @@ mod tests {
             "A1 of T1b above T1a's,T1b,yes,yes",
             "\"jump type, spacing 0.015 m\",T1-dx015,no oscillation,not run",
             "yt measured [m],T1,0.1663,0.1702",
+            "\"face load k, mean after spin-up (paper: needed by the momentum balance)\",T1,1.67,1.38",
+            "\"face load k, mean after spin-up (paper: needed by the momentum balance)\",T6,1.63,not run",
             "yt imposed [m],T1,0.1663,0.1663",
             "yt measured [m],T2,0.1765,n/a",
             "fluid particles,T1,about 3000,3012",
@@ -152,9 +155,9 @@ mod tests {
         ] {
             assert!(l.contains(&expected), "missing row {expected:?} in\n{csv}");
         }
-        // 7 types + 7 fractions + 4 elevation + 8 ratios + 8 pressure + 6 r
+        // 7 types + 7 fractions + 7 face loads + 4 elevation + 8 ratios + 8 pressure + 6 r
         // + 6 turbulence + 6 resolution + 14 tailwater + 22 runs, and the header.
-        assert_eq!(l.len(), 1 + 7 + 7 + 4 + 8 + 8 + 6 + 6 + 6 + 14 + 22);
+        assert_eq!(l.len(), 1 + 7 + 7 + 7 + 4 + 8 + 8 + 6 + 6 + 6 + 14 + 22);
         assert!(l.iter().all(|r| r.matches(',').count() >= 3));
 
         let md = std::fs::read_to_string(&paths.report).unwrap();

@@ -5,6 +5,7 @@ use crate::paper::{
     JumpType, B32_TAP, CORRELATIONS, CORRELATION_STATION, HARMONIC_RATIOS, RESOLUTIONS, STATIONS, T1_PEAK_FREQUENCY,
     TESTS,
 };
+use crate::regime::face_load_needed;
 use crate::stations::station_caption;
 
 use super::cases::CaseData;
@@ -221,6 +222,18 @@ pub fn result_rows(cases: &[CaseData]) -> Vec<ResultRow> {
             t.name,
             observed_fractions(&t.observed_type()),
             fractions(cases, t.name),
+        ));
+    }
+    // The momentum check of each run: the face load the test's balance
+    // needs against the run's mean (jump-probe's `face_load`).
+    for t in &TESTS {
+        let needed = face_load_needed(t.froude(), t.relative_drop(), t.tailwater_ratio());
+        rows.push(row(
+            types,
+            "face load k, mean after spin-up (paper: needed by the momentum balance)",
+            t.name,
+            format!("{needed:.2}"),
+            stat(cases, t.name, "mean", "face_load", None),
         ));
     }
 
