@@ -40,9 +40,12 @@ enum Command {
     },
     /// Time series of one run's probes: bed pressure (Figs 16, 18) and u, v
     /// 0.01 m above the bed (Figs 20-23), one panel per station; surface
-    /// elevation up- and downstream; toe position; jump type per frame.
+    /// elevation up- and downstream; toe position; jump type per frame; the
+    /// roller's circulation beside the drop and the drop face's load.
     /// Writes pressure.svg, velocity_u.svg, velocity_v.svg, elevation.svg,
-    /// toe.svg and jump_type.svg into DIR, each when its signals exist.
+    /// toe.svg, jump_type.svg and drop.svg into DIR, each when its signals
+    /// exist (with --title naming a test, drop.svg also draws the face load
+    /// its momentum balance needs).
     Series {
         /// probes.parquet (signal utf8, d f64 nullable, t f64 [s], value f64).
         #[arg(value_name = "PROBES.parquet")]

@@ -6,15 +6,17 @@
 //! `pressure.svg`, `velocity_u.svg`, `velocity_v.svg` (one panel per
 //! station), `elevation.svg` (`eta_up` and `eta_down`), `toe.svg`,
 //! `jump_type.svg`, `drop.svg` (the roller's `circulation` beside the drop
-//! and the `face_load` of its face, against the B-jump limit's k = 1).
+//! and the `face_load` of its face, against the B-jump limit's k = 1 and,
+//! when the title names a test, the k its momentum balance needs).
 
 use std::path::{Path, PathBuf};
 
 use plotters::prelude::*;
 
 use crate::error::{Error, Result};
-use crate::paper::{frame_jump_type, JumpType};
+use crate::paper::{frame_jump_type, test_named, JumpType};
 use crate::probes::{Probes, Series};
+use crate::regime::face_load_needed;
 use crate::stations::{select_stations, station_caption};
 use crate::svg::{line_panel, padded_range, render, titled, write_svg, Area, Axes, DrawResult, Line, COLOURS};
 
@@ -100,14 +102,55 @@ fn draw_steps(area: &Area, t_range: std::ops::Range<f64>, steps: &[(f64, f64)]) 
 /// The face load of the B-jump limit (jump-probe's `face_load` unit).
 pub const B_LIMIT_FACE_LOAD: f64 = 1.0;
 
+/// Reference lines of [`drop_svg`], known when the figure's title names a
+/// test of Table 1.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct DropReferences {
+    /// The face load the test's momentum balance needs.
+    pub needed_k: Option<f64>,
+    /// The circulation beyond which the roller's sense decides the jump
+    /// type (jump-probe's threshold times v1 y1) \[m^2/s\].
+    pub circulation_threshold: Option<f64>,
+}
+
+/// The references of the test `name` names (T1 for its variants), with the
+/// circulation threshold of the probes file's `method` metadata.
+pub fn drop_references(probes: &Probes, name: Option<&str>) -> DropReferences {
+    let Some(test) = name.and_then(test_named) else {
+        return DropReferences::default();
+    };
+    let threshold = probes
+        .metadata
+        .get("method")
+        .and_then(|m| serde_json::from_str::<serde_json::Value>(m).ok())
+        .and_then(|m| m.get("circulation_threshold").and_then(serde_json::Value::as_f64));
+    DropReferences {
+        needed_k: Some(face_load_needed(
+            test.froude(),
+            test.relative_drop(),
+            test.tailwater_ratio(),
+        )),
+        circulation_threshold: threshold.map(|g| g * test.v1 * test.y1),
+    }
+}
+
 /// The roller beside the drop and its face's load, one panel each (either
 /// may be absent), on a common time axis; the load panel carries the B-jump
-/// limit's k = 1 as a second line.
-pub fn drop_svg(title: &str, circulation: Option<&Series>, face_load: Option<&Series>) -> Result<String> {
+/// limit's k = 1 and the test's needed k, the circulation panel the
+/// thresholds of the jump type, where `refs` has them.
+pub fn drop_svg(
+    title: &str,
+    circulation: Option<&Series>,
+    face_load: Option<&Series>,
+    refs: &DropReferences,
+) -> Result<String> {
     let panels: Vec<&Series> = [circulation, face_load].into_iter().flatten().collect();
     let n = panels.len().max(1) as u32;
     let t_range = padded_range(panels.iter().flat_map(|s| s.t.iter().copied()), 0.0..1.0);
-    let limit = [(t_range.start, B_LIMIT_FACE_LOAD), (t_range.end, B_LIMIT_FACE_LOAD)];
+    let level = |v: f64| [(t_range.start, v), (t_range.end, v)];
+    let limit = level(B_LIMIT_FACE_LOAD);
+    let needed = refs.needed_k.map(level);
+    let thresholds = refs.circulation_threshold.map(|g| (level(g), level(-g)));
     render(title, (WIDTH, TITLE_HEIGHT + n * PANEL_HEIGHT), |area| {
         for (panel, s) in area.split_evenly((panels.len().max(1), 1)).iter().zip(&panels) {
             let pts = points(s);
@@ -137,6 +180,26 @@ pub fn drop_svg(title: &str, circulation: Option<&Series>, face_load: Option<&Se
                     colour: COLOURS[1],
                 });
                 y_values.push(B_LIMIT_FACE_LOAD);
+                if let (Some(k), Some(points)) = (refs.needed_k, &needed) {
+                    lines.push(Line {
+                        label: format!("needed by the momentum balance, k = {k:.2}"),
+                        points,
+                        colour: COLOURS[2],
+                    });
+                    y_values.push(k);
+                }
+            } else if let (Some(g), Some((above, below))) = (refs.circulation_threshold, &thresholds) {
+                lines.push(Line {
+                    label: format!("B-jump above +{g:.3}"),
+                    points: above,
+                    colour: COLOURS[2],
+                });
+                lines.push(Line {
+                    label: format!("wave jump below -{g:.3}"),
+                    points: below,
+                    colour: COLOURS[1],
+                });
+                y_values.extend([g, -g]);
             }
             let axes = Axes {
                 caption: Some(caption.to_string()),
@@ -223,9 +286,10 @@ pub fn write_series_figures(
     let face_load = probes.get("face_load", None);
     if circulation.is_some() || face_load.is_some() {
         let title = titled(prefix, "the roller beside the drop and the load of its face");
+        let refs = drop_references(probes, prefix);
         written.push(write_svg(
             &dir.join("drop.svg"),
-            &drop_svg(&title, circulation, face_load)?,
+            &drop_svg(&title, circulation, face_load, &refs)?,
         )?);
     }
     if written.is_empty() {
@@ -250,7 +314,10 @@ mod tests {
             &probes_rows(stations, n),
             "t",
             "value",
-            &[("run_label", "B-wave")],
+            &[
+                ("run_label", "B-wave"),
+                ("method", r#"{"circulation_threshold": 0.25}"#),
+            ],
         );
         read_probes(&path).unwrap()
     }
@@ -306,6 +373,11 @@ mod tests {
         d.assert_text("circulation [m^2/s]");
         d.assert_text("face load k [-]");
         d.assert_text("B-jump limit, k = 1");
+        // The title names T1: its needed load, and the type thresholds of
+        // the probes file's method, 0.25 v1 y1 = 0.0169 m^2/s.
+        d.assert_text("needed by the momentum balance, k = 1.67");
+        d.assert_text("B-jump above +0.017");
+        d.assert_text("wave jump below -0.017");
         // Both series with every sample (the limit is a two-point line).
         assert_eq!(d.polylines().iter().filter(|&&n| n == 40).count(), 2);
         assert!(!out.join(".pressure.svg.partial").exists());

@@ -31,7 +31,7 @@ use serde_json::json;
 
 use crate::bed_io::BedSeries;
 use crate::error::{Error, Result};
-use crate::face_load::face_load;
+use crate::face_load::{self, face_load};
 use crate::field::{Field, Frame};
 use crate::frames_io::{open_frames, FrameSource};
 use crate::geometry::{Channel, GRAVITY};
@@ -435,7 +435,8 @@ impl Analysis {
             (
                 "units".into(),
                 json!({"toe_x": "m", "eta_up": "m", "eta_down": "m", "p": "Pa", "u": "m/s", "v": "m/s",
-                       "jump_type": "0 = A-jump, 1 = wave jump, 2 = B-jump", "d": "m", "t": "s"})
+                       "jump_type": "0 = A-jump, 1 = wave jump, 2 = B-jump", "circulation": "m^2/s",
+                       "face_load": "1 (the B-jump limit's load rho_w g s (2 y1 + s) / 2)", "d": "m", "t": "s"})
                 .to_string(),
             ),
             (
@@ -461,6 +462,12 @@ impl Analysis {
                     "circulation_threshold": jump_type::CIRCULATION_THRESHOLD,
                     "debounce_s": jump_type::DEBOUNCE_SECONDS,
                     "pure_state_fraction": jump_type::PURE_STATE_FRACTION,
+                    "face_load": "instantaneous (frames): midpoint integral over the face's height of the Shepard \
+                                  average, over the particles downstream of the face, of p_j + rho_j g (y_j - y), \
+                                  over rho_w g s (2 y1 + s) / 2",
+                    "face_offset_spacings": face_load::FACE_OFFSET_SPACINGS,
+                    "face_points_per_spacing": face_load::FACE_POINTS_PER_SPACING,
+                    "water_density": face_load::WATER_DENSITY,
                 })
                 .to_string(),
             ),

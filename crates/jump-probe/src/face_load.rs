@@ -111,28 +111,41 @@ mod tests {
 
     #[test]
     fn a_hydrostatic_pool_loads_the_face_with_its_depth() {
-        let c = channel();
+        // The lower bed at 0 and raised by 0.1 m (levels are absolute).
+        for bed in [0.0, 0.1] {
+            let c = Channel {
+                bed_lower: bed,
+                ..channel()
+            };
+            pool_loads_the_face(&c);
+        }
+    }
+
+    fn pool_loads_the_face(c: &Channel) {
+        let c = c.clone();
         let s = c.step_height;
+        let b = c.bed_lower;
         // The pool's surface on the upstream surface (y1 + s): k = 1, the
         // B-jump limit's load, whatever the stream over the edge carries.
-        for (level, upstream_p) in [(s + c.y1, 0.0), (0.16, 0.0), (0.16, 5.0e3)] {
-            let mut frame = hydrostatic(&c, s + c.y1, level);
+        for (depth, upstream_p) in [(s + c.y1, 0.0), (0.16, 0.0), (0.16, 5.0e3)] {
+            let level = b + depth;
+            let mut frame = hydrostatic(&c, b + s + c.y1, level);
             for j in 0..frame.len() {
                 if frame.x[j] < c.step_x.unwrap() {
                     frame.p[j] += upstream_p;
                 }
             }
             let field = Field::new(&frame, c.h, c.spacing);
-            let expected = 1000.0 * GRAVITY * (level * s - s * s / 2.0);
+            let expected = 1000.0 * GRAVITY * (depth * s - s * s / 2.0);
             let force = face_force(&field, &c).unwrap();
             // The lattice's surface is at a whole number of spacings: the
             // pressure is exact for its own surface, which `level` is.
             assert!(
                 (force - expected).abs() < 1e-9 * expected,
-                "level {level}: {force} N/m against {expected} N/m"
+                "bed {b}, depth {depth}: {force} N/m against {expected} N/m"
             );
         }
-        let frame = hydrostatic(&c, s + c.y1, s + c.y1);
+        let frame = hydrostatic(&c, b + s + c.y1, b + s + c.y1);
         let k = face_load(&Field::new(&frame, c.h, c.spacing), &c).unwrap();
         assert!((k - 1.0).abs() < 1e-9, "k = {k} on the B-jump limit's level");
     }
@@ -151,6 +164,17 @@ mod tests {
         for j in keep {
             dry.push(frame.particle(j));
         }
+        let k = face_load(&Field::new(&dry, c.h, c.spacing), &c).unwrap();
+        assert_eq!(k, 0.0);
+        // A stray particle 2.5 spacings from the integration line (colour
+        // about 1e-3 there, below the threshold) leaves the corner dry.
+        dry.push(crate::field::Particle {
+            x: step_x + 3.0 * c.spacing,
+            y: 0.5 * c.step_height,
+            p: 1.0e4,
+            rho: 1000.0,
+            ..Default::default()
+        });
         let k = face_load(&Field::new(&dry, c.h, c.spacing), &c).unwrap();
         assert_eq!(k, 0.0);
         frame.clear();

@@ -16,7 +16,9 @@ use jump_probe::{run, BedSeries, Options, DEFAULT_SPIN_UP};
 /// toe_x [m]; eta_up, eta_down [m] (absolute elevation of the free
 /// surface); p [Pa] at the bed and u, v [m/s] 0.01 m above the bed at each
 /// distance d downstream of the time-averaged toe; jump_type (0 = A-jump,
-/// 1 = wave jump, 2 = B-jump).
+/// 1 = wave jump, 2 = B-jump), circulation [m^2/s] (the summed vorticity of
+/// the roller window beside the drop, negative clockwise) and face_load
+/// (the drop face's load over the B-jump limit's, k = 1 on that limit).
 ///
 /// Free surface: colour function (Wendland C2, support 2h) = 0.5 along a
 /// vertical line, spray and small voids filtered. Toe: first column where
@@ -26,7 +28,9 @@ use jump_probe::{run, BedSeries, Options, DEFAULT_SPIN_UP};
 /// pressure: Shepard average of neighbours' pressures carried
 /// hydrostatically to the bed. Jump type: A-jump when the toe is upstream of
 /// the drop, else the sense of the roller beside the drop (clockwise = wave
-/// jump, anti-clockwise = B-jump). The run label (A-jump, wave jump,
+/// jump, anti-clockwise = B-jump). Face load: the integral over the face's
+/// height of the pressure half a spacing downstream of it (the particles
+/// on the face's side, each carried hydrostatically). The run label (A-jump, wave jump,
 /// B-jump, A-wave, B-wave), the fractions of time in each state and the
 /// number of alternations go into the key-value metadata. The output is
 /// written to a temporary file and renamed only when complete.

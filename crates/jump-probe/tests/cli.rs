@@ -266,7 +266,8 @@ fn writes_the_probe_table() {
         assert!((eta - (STEP_H + Y1)).abs() < 0.1 * SPACING, "{eta}");
     }
     // The solid-body roller's circulation, 2 omega pi r^2 = 0.232 m^2/s
-    // (the lattice's particles in the disc, 1 % more area), with its sense.
+    // (the lattice's 148 particles in the disc, 1.9 % more area), with its
+    // sense.
     let exact = 2.0 * 8.0 * std::f64::consts::PI * 0.068_f64.powi(2);
     for ((_, gamma), kind) in series("circulation", None).iter().zip(&kinds) {
         let sense = if *kind == 1.0 { -1.0 } else { 1.0 };

@@ -96,11 +96,14 @@ pub struct Tailgate {
     pub ramp: Option<TailgateRamp>,
 }
 
-/// The start of a raised tailgate: the target is `from` x yt from t = 0 to
-/// t = `hold` and rises linearly to yt at t = `time`.
+/// The start of a raised (or lowered) tailgate: the target is `from` x yt
+/// from t = 0 to t = `hold` and moves linearly to yt at t = `time`.
+/// `from` above 1 lowers the gate: the jump then forms at a tailwater above
+/// the test's and comes to it from the A-jump side.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TailgateRamp {
-    /// Starting fraction of the target depth (0 < from <= 1).
+    /// Starting fraction of the target depth (within the gate's range,
+    /// 1 / [`Tailgate::RANGE`] < from <= [`Tailgate::RANGE`]).
     pub from: Real,
     /// Time at which the target reaches yt [s].
     pub time: Real,
@@ -380,6 +383,33 @@ mod tests {
         assert_eq!(state.filtered, Some(0.16));
         g.update(&mut state, &mut out, 0.165, 0.165, 22.0);
         assert!((out.depth - (0.16 - 0.005 / 5.0)).abs() < 1e-12, "{}", out.depth);
+    }
+
+    /// A ramp from above lowers the head to yt, and the controller engages
+    /// at its end with the station above the target.
+    #[test]
+    fn a_ramp_from_above_lowers_the_head_to_yt() {
+        let g = Tailgate {
+            ramp: Some(TailgateRamp {
+                from: 1.25,
+                time: 40.0,
+                hold: 20.0,
+            }),
+            ..gate()
+        };
+        assert!((g.target_at(10.0) - 0.2).abs() < 1e-12);
+        assert!((g.target_at(30.0) - 0.18).abs() < 1e-12);
+        let mut out = gated_buffer(g, 0.2, 0.5);
+        let mut state = TailgateState::default();
+        g.update(&mut state, &mut out, 0.19, 0.19, 30.0);
+        assert_eq!(state.filtered, None);
+        assert!((out.depth - 0.18).abs() < 1e-12 && (out.velocity - 0.064 / 0.18).abs() < 1e-12);
+        // Past the ramp the station, still high, engages the controller,
+        // which then lowers the head further.
+        g.update(&mut state, &mut out, 0.17, 0.17, 40.0);
+        assert_eq!(state.filtered, Some(0.17));
+        g.update(&mut state, &mut out, 0.17, 0.17, 41.0);
+        assert!(out.depth < 0.18, "{}", out.depth);
     }
 
     /// A held ramp stays at its start until `hold`, then rises linearly to

@@ -419,12 +419,13 @@ pub enum SceneSection {
         /// (the surface).
         #[serde(default)]
         tailgate_measure: TailgateMeasure,
-        /// Raise the tailgate at the start: its target rises linearly from
-        /// `tailgate_ramp_from` x yt at t = 0 to yt at this time [s]
-        /// (0: yt from the start).
+        /// Raise (or lower) the tailgate at the start: its target moves
+        /// linearly from `tailgate_ramp_from` x yt at t = 0 to yt at this
+        /// time [s] (0: yt from the start).
         #[serde(default)]
         tailgate_ramp: f64,
-        /// Starting fraction of yt of the ramp.
+        /// Starting fraction of yt of the ramp (above 1: the gate is lowered,
+        /// the jump set from the A-jump side).
         #[serde(default = "default_tailgate_ramp_from")]
         tailgate_ramp_from: f64,
         /// Hold the ramp at its start for this long before it rises [s]
@@ -834,11 +835,12 @@ fn check_case(case: &Case, file: &str) -> Result<(), CaseError> {
         if !(*tailgate_ramp >= 0.0 && tailgate_ramp.is_finite()) {
             return invalid("scene.tailgate_ramp", *tailgate_ramp, "must not be negative");
         }
-        if !(*tailgate_ramp_from > 1.0 / sph_core::Tailgate::RANGE && *tailgate_ramp_from <= 1.0) {
+        let range = sph_core::Tailgate::RANGE;
+        if !(*tailgate_ramp_from > 1.0 / range && *tailgate_ramp_from <= range) {
             return invalid(
                 "scene.tailgate_ramp_from",
                 *tailgate_ramp_from,
-                "must lie in (1/1.5, 1], the tailgate's range",
+                "must lie in (1/1.5, 1.5], the tailgate's range",
             );
         }
         if !(*tailgate_ramp_hold >= 0.0 && tailgate_ramp_hold.is_finite()) {
@@ -1043,6 +1045,21 @@ mod tests {
         ] {
             let e = parse(&bad).unwrap_err().to_string();
             assert!(e.contains("T6.toml") && e.contains("scene.tailgate_ramp_hold"), "{e}");
+        }
+    }
+
+    #[test]
+    fn a_ramp_may_lower_the_gate_within_its_range() {
+        let parse = |from: &str| load_repo_case("T6.toml", &[&format!("scene.tailgate_ramp_from={from}")]);
+        for from in ["0.7", "1.0", "1.2", "1.5"] {
+            assert!(parse(from).is_ok(), "{from}");
+        }
+        for from in ["0.66", "1.6", "0"] {
+            let e = parse(from).unwrap_err().to_string();
+            assert!(
+                e.contains("T6.toml") && e.contains("scene.tailgate_ramp_from") && e.contains("(1/1.5, 1.5]"),
+                "{e}"
+            );
         }
     }
 
