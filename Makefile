@@ -118,23 +118,35 @@ $(PAPER)/%/snapshots.done: $(RUNS)/%/frames.parquet
 	$(RELEASE)/jump-chart snapshots $< --times $(or $(SNAPSHOTS_$*),$(SNAPSHOTS_DEFAULT)) -o $(PAPER)/$* --title $*
 	touch $@
 
+# The report's inputs are kept beside it, in git: each case's run.json and
+# its probes, spectra and stats (no frames; tens of kB per case), so that the
+# report can be drawn again, and a case added to it, when runs/ is gone (a new
+# machine, session 19). A copy replaces the case's whole set at once.
+DATA := $(PAPER)/data
+DATA_FILES := run.json probes.parquet spectra.parquet stats.parquet
+$(DATA)/%/stats.parquet: $(RUNS)/%/stats.parquet
+	mkdir -p $(@D)
+	for f in $(DATA_FILES); do cp $(RUNS)/$*/$$f $(@D)/.$$f.tmp || exit 1; done
+	for f in $(DATA_FILES); do mv $(@D)/.$$f.tmp $(@D)/$$f; done
+
 PAPER_FIGURES := $(foreach c,$(PAPER_CASES),$(PAPER)/$(c)/pressure.svg $(PAPER)/$(c)/pressure_spectra.svg \
-  $(PAPER)/$(c)/snapshots.done)
+  $(PAPER)/$(c)/snapshots.done $(DATA)/$(c)/stats.parquet)
 
 paper-analysis: $(PAPER_FIGURES)
 
-# The study's figures and the report, from whatever the cases produced.
-# Fig. 9 needs T1 and T1b; the resolution figure takes the spacings that ran.
+# The study's figures and the report, from the cases' kept inputs in $(DATA)
+# (whatever the cases produced so far). Fig. 9 needs T1 and T1b; the
+# resolution figure takes the spacings that ran.
 paper-report: | build
 	mkdir -p $(PAPER)
-	$(RELEASE)/jump-chart regime --runs $(RUNS) -o $(PAPER)/regime.svg
-	if [ -f $(RUNS)/T1/stats.parquet ] && [ -f $(RUNS)/T1b/stats.parquet ]; then \
-	  $(RELEASE)/jump-chart compare --label T1a $(RUNS)/T1/spectra.parquet --label T1b $(RUNS)/T1b/spectra.parquet \
+	$(RELEASE)/jump-chart regime --runs $(DATA) -o $(PAPER)/regime.svg
+	if [ -f $(DATA)/T1/stats.parquet ] && [ -f $(DATA)/T1b/stats.parquet ]; then \
+	  $(RELEASE)/jump-chart compare --label T1a $(DATA)/T1/spectra.parquet --label T1b $(DATA)/T1b/spectra.parquet \
 	    --signal p --d 0.26 -o $(PAPER)/fig09_T1a_T1b_p26.svg; fi
 	set --; for r in T1-dx015:0.015 T1:0.010 T1-dx005:0.005; do c=$${r%%:*}; \
-	  [ -f $(RUNS)/$$c/stats.parquet ] && set -- "$$@" --label "spacing $${r#*:} m" $(RUNS)/$$c/spectra.parquet; done; \
+	  [ -f $(DATA)/$$c/stats.parquet ] && set -- "$$@" --label "spacing $${r#*:} m" $(DATA)/$$c/spectra.parquet; done; \
 	if [ $$# -gt 2 ]; then $(RELEASE)/jump-chart compare "$$@" --signal eta_up -o $(PAPER)/resolution_eta_up.svg; fi
-	$(RELEASE)/jump-chart report --runs $(RUNS) --validation reports/validation/summary.csv -o $(PAPER)
+	$(RELEASE)/jump-chart report --runs $(DATA) --validation reports/validation/summary.csv -o $(PAPER)
 
 # Keep every intermediate file of the chain (make would delete them otherwise).
 .SECONDARY:

@@ -6,7 +6,8 @@
 //! (`parted`) so that a checkpointed run resumes without loss. The binary `sph-run` is a thin
 //! shell over [`run_case`]; `sph-validate` runs the validation ladder. A run
 //! carries on from its own checkpoint (`--resume`, `checkpoint`) or starts
-//! from another run's with other numerics (`--start-from`, `branch`).
+//! from another run's with other numerics (`--start-from`, `branch`); one
+//! run at a time writes a folder (`run_lock`).
 //!
 //! ```no_run
 //! use sph_run::{load_case, run_case, RunOptions};
@@ -25,6 +26,7 @@ pub mod frames;
 pub mod frames_reader;
 pub mod parted;
 pub mod run_info;
+pub mod run_lock;
 pub mod runner;
 pub mod scenes;
 pub mod stability;

@@ -17,6 +17,7 @@ use crate::case::{Case, TurbulenceModel};
 use crate::checkpoint::{digest, RunCheckpoint};
 use crate::frames::{FrameWriter, TurbulenceColumns};
 use crate::run_info::RunInfo;
+use crate::run_lock::RunLock;
 use crate::scenes::build_scene;
 use crate::vtk::VtkSeries;
 
@@ -92,6 +93,9 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
     let built = build_scene(case);
     let geometry = built.geometry.clone();
     let case_digest = digest(opts.case_text.as_bytes());
+    // The folder's lock before its checkpoint is read: the run that wrote
+    // it may still be writing (a new folder has no other writer yet).
+    let held = opts.out.is_dir().then(|| RunLock::acquire(&opts.out)).transpose()?;
     let resumed = if opts.resume {
         RunCheckpoint::load(&opts.out)?
     } else {
@@ -138,6 +142,10 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
     // Checked: nothing is written before here. A kept final state belongs
     // to the run this one replaces.
     std::fs::create_dir_all(&opts.out).with_context(|| format!("{}: cannot create", opts.out.display()))?;
+    let _lock = match held {
+        Some(lock) => lock,
+        None => RunLock::acquire(&opts.out)?,
+    };
     let _ = std::fs::remove_file(opts.out.join(crate::checkpoint::FINAL));
     let mut sim = match start {
         Some(c) => Simulation::resume(built.scene, &c.solver),

@@ -106,3 +106,32 @@ fn sigterm_checkpoints_and_leaves_readable_frames() {
     let frames = sph_run::frames_reader::read_frames(&out.join("frames.parquet")).unwrap();
     assert_eq!(frames.len(), 13);
 }
+
+#[test]
+fn a_second_run_on_a_folder_being_written_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let mut first = command(&out, &["--checkpoint-every", "0"]).spawn().unwrap();
+    let parts = out.join(".frames.parts");
+    let deadline = std::time::Instant::now() + Duration::from_secs(60);
+    while !parts.exists() && std::time::Instant::now() < deadline {
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let second = command(&out, &["--resume"]).output().unwrap();
+    let first_status = first.wait().unwrap();
+    assert!(first_status.success());
+    if second.status.success() {
+        // The first run ended before the second looked: nothing to refuse.
+        return;
+    }
+    let stderr = String::from_utf8_lossy(&second.stderr);
+    assert!(
+        stderr.contains("is writing this folder") && stderr.contains(&first.id().to_string()),
+        "{stderr}"
+    );
+    assert_eq!(stderr.trim().lines().count(), 1, "one line: {stderr}");
+    // The first run's output is whole.
+    let frames = sph_run::frames_reader::read_frames(&out.join("frames.parquet")).unwrap();
+    assert_eq!(frames.len(), 13);
+    assert!(!out.join(sph_run::run_lock::FILE).exists());
+}
