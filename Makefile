@@ -23,7 +23,7 @@ SNAPSHOTS_T4 := 15,18,22,24
 SNAPSHOTS_T6 := 30,40,50,60,70,80
 SNAPSHOTS_DEFAULT := 10,20,30
 
-.PHONY: help build test demo validate stability bench lint clean reproduce-paper reproduce-paper-quick paper-runs paper-analysis paper-report
+.PHONY: FORCE help build test demo validate stability bench lint clean reproduce-paper reproduce-paper-quick paper-runs paper-analysis paper-report
 
 help:
 	@echo "make build     release build of the workspace"
@@ -90,8 +90,12 @@ paper-runs: $(foreach c,$(PAPER_CASES),$(RUNS)/$(c)/frames.parquet)
 # frames up to the stop are complete, run.json says why, and the report
 # shows it; it is analysed as far as it ran. Delete RUNS/C to run it again.
 # A run that was killed or interrupted (any other exit) carries on from its
-# checkpoint next time (--resume).
-$(RUNS)/%/frames.parquet: cases/%.toml | build
+# checkpoint next time (--resume): while RUNS/C/checkpoint.bin exists the
+# frames are those of an unfinished run (SIGTERM leaves a readable
+# frames.parquet of the frames so far), so the rule runs again whatever the
+# files' times.
+.SECONDEXPANSION:
+$(RUNS)/%/frames.parquet: cases/%.toml $$(if $$(wildcard $(RUNS)/$$*/checkpoint.bin),FORCE) | build
 	$(RELEASE)/sph-run $< --out $(RUNS)/$* --threads $(THREADS) --resume $(SET) || \
 	  { status=$$?; [ $$status -eq 3 ] && [ -f $@ ] || exit $$status; \
 	    echo "$*: stopped by the solver ($(RUNS)/$*/run.json, finished); analysed as far as it ran"; }
@@ -150,3 +154,5 @@ paper-report: | build
 
 # Keep every intermediate file of the chain (make would delete them otherwise).
 .SECONDARY:
+
+FORCE:
