@@ -140,16 +140,19 @@ paper-analysis: $(PAPER_FIGURES)
 
 # The study's figures and the report, from the cases' kept inputs in $(DATA)
 # (whatever the cases produced so far). Fig. 9 needs T1 and T1b; the
-# resolution figure takes the spacings that ran.
+# resolution figure takes the spacings that ran. A comparison that cannot
+# be drawn (a short run without the 26 cm station, say) is named and left
+# out; the report is written all the same.
 paper-report: | build
 	mkdir -p $(PAPER)
 	$(RELEASE)/jump-chart regime --runs $(DATA) -o $(PAPER)/regime.svg
 	if [ -f $(DATA)/T1/stats.parquet ] && [ -f $(DATA)/T1b/stats.parquet ]; then \
 	  $(RELEASE)/jump-chart compare --label T1a $(DATA)/T1/spectra.parquet --label T1b $(DATA)/T1b/spectra.parquet \
-	    --signal p --d 0.26 -o $(PAPER)/fig09_T1a_T1b_p26.svg; fi
+	    --signal p --d 0.26 -o $(PAPER)/fig09_T1a_T1b_p26.svg || echo "$(PAPER)/fig09_T1a_T1b_p26.svg: not drawn (above)"; fi
 	set --; for r in T1-dx015:0.015 T1:0.010 T1-dx005:0.005; do c=$${r%%:*}; \
 	  [ -f $(DATA)/$$c/stats.parquet ] && set -- "$$@" --label "spacing $${r#*:} m" $(DATA)/$$c/spectra.parquet; done; \
-	if [ $$# -gt 2 ]; then $(RELEASE)/jump-chart compare "$$@" --signal eta_up -o $(PAPER)/resolution_eta_up.svg; fi
+	if [ $$# -gt 2 ]; then $(RELEASE)/jump-chart compare "$$@" --signal eta_up -o $(PAPER)/resolution_eta_up.svg || \
+	  echo "$(PAPER)/resolution_eta_up.svg: not drawn (above)"; fi
 	$(RELEASE)/jump-chart report --runs $(DATA) --validation reports/validation/summary.csv -o $(PAPER)
 
 # Keep every intermediate file of the chain (make would delete them otherwise).
