@@ -170,7 +170,7 @@ pub fn amplitude_spectrum(x: &[f64], dt: f64, window: Window) -> Spectrum {
     let bins = n / 2 + 1;
     let amplitude = (0..bins)
         .map(|k| {
-            let nyquist = n % 2 == 0 && k == n / 2;
+            let nyquist = n.is_multiple_of(2) && k == n / 2;
             let fold = if k == 0 || nyquist { 1.0 } else { 2.0 };
             fold * buf[k].norm() / sum_w
         })

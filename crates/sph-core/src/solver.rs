@@ -496,14 +496,14 @@ impl Simulation {
 
         self.phases.integration += started.elapsed().as_secs_f64();
         if let Some(ps) = self.scene.pressure_smoothing {
-            if self.stats.steps % ps.interval as u64 == 0 {
+            if self.stats.steps.is_multiple_of(ps.interval as u64) {
                 let started = Instant::now();
                 self.smooth_pressure(blend(&ps, eos.c0, dt, self.scene.h));
                 self.phases.smoothing += started.elapsed().as_secs_f64();
             }
         }
         if let Some(dr) = self.scene.density_relaxation {
-            if self.stats.steps % dr.interval as u64 == 0 {
+            if self.stats.steps.is_multiple_of(dr.interval as u64) {
                 let started = Instant::now();
                 self.relax_density(dr.blend(dt));
                 self.phases.smoothing += started.elapsed().as_secs_f64();

@@ -122,7 +122,7 @@ fn pairs(v: &[Vec2]) -> Vec<f64> {
 }
 
 fn unpairs(v: Vec<f64>) -> Result<Vec<Vec2>> {
-    if v.len() % 2 != 0 {
+    if !v.len().is_multiple_of(2) {
         bail!("odd vector length");
     }
     Ok(v.chunks(2).map(|c| Vec2::new(c[0], c[1])).collect())

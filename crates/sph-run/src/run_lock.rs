@@ -1,23 +1,25 @@
-//! One writer per run folder. `DIR/.lock` holds the process id of the run
-//! that writes DIR; a second run on the same folder (a `--resume` started
-//! while the interrupted run is still writing its checkpoint and frames,
-//! say) is refused with a one-line error instead of both writing the same
-//! frame parts. The lock goes when the run ends (also by an error or a
-//! panic); a lock left by a killed run names a process that no longer
-//! exists and is taken over.
+//! One writer per run folder. A run holds an advisory lock (flock) on
+//! `DIR/.lock` while it writes DIR, and writes its process id there; a
+//! second run on the same folder (a `--resume` started while the
+//! interrupted run is still writing its checkpoint and frames, say) is
+//! refused with a one-line error naming that process instead of both
+//! writing the same frame parts. The system lets go of the lock when the
+//! process ends, however it ends (a SIGKILL too), so a lock is never stale;
+//! the file itself stays (removing it would let two runs lock two files).
 
-use std::io::{ErrorKind, Write};
-use std::path::{Path, PathBuf};
+use std::fs::{File, OpenOptions, TryLockError};
+use std::io::{Read, Seek, SeekFrom, Write};
+use std::path::Path;
 
 use anyhow::{bail, Context, Result};
 
 /// The lock file's name inside a run folder.
 pub const FILE: &str = ".lock";
 
-/// Held while a run writes its folder; removes the lock file when dropped.
+/// Held while a run writes its folder; the lock goes with it.
 #[derive(Debug)]
 pub struct RunLock {
-    path: PathBuf,
+    _file: File,
 }
 
 impl RunLock {
@@ -25,47 +27,34 @@ impl RunLock {
     /// folder and the process that holds it.
     pub fn acquire(dir: &Path) -> Result<RunLock> {
         let path = dir.join(FILE);
-        // Two tries: the second after removing a stale lock.
-        for _ in 0..2 {
-            match std::fs::OpenOptions::new().write(true).create_new(true).open(&path) {
-                Ok(mut file) => {
-                    write!(file, "{}", std::process::id())
-                        .with_context(|| format!("{}: cannot write", path.display()))?;
-                    return Ok(RunLock { path });
-                }
-                Err(e) if e.kind() == ErrorKind::AlreadyExists => {
-                    let holder = std::fs::read_to_string(&path).unwrap_or_default();
-                    match holder.trim().parse::<u32>() {
-                        Ok(pid) if process_exists(pid) => bail!(
-                            "{}: another run (process {pid}) is writing this folder; wait for it to end \
-                             (or remove {} if that process is not a run)",
-                            dir.display(),
-                            path.display()
-                        ),
-                        // A killed run's lock, or an unreadable one: take it over.
-                        _ => {
-                            let _ = std::fs::remove_file(&path);
-                        }
-                    }
-                }
-                Err(e) => return Err(e).with_context(|| format!("{}: cannot create", path.display())),
+        let mut file = OpenOptions::new()
+            .read(true)
+            .write(true)
+            .create(true)
+            .truncate(false)
+            .open(&path)
+            .with_context(|| format!("{}: cannot open", path.display()))?;
+        match file.try_lock() {
+            Ok(()) => {
+                let pid = std::process::id().to_string();
+                file.set_len(0)
+                    .and_then(|_| file.seek(SeekFrom::Start(0)))
+                    .and_then(|_| file.write_all(pid.as_bytes()))
+                    .with_context(|| format!("{}: cannot write", path.display()))?;
+                Ok(RunLock { _file: file })
             }
+            Err(TryLockError::WouldBlock) => {
+                let mut holder = String::new();
+                let _ = file.read_to_string(&mut holder);
+                bail!(
+                    "{}: another run (process {}) is writing this folder; wait for it to end",
+                    dir.display(),
+                    holder.trim()
+                )
+            }
+            Err(TryLockError::Error(e)) => Err(e).with_context(|| format!("{}: cannot lock", path.display())),
         }
-        bail!("{}: another run took the lock at the same moment", dir.display())
     }
-}
-
-impl Drop for RunLock {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_file(&self.path);
-    }
-}
-
-/// Whether a process with this id runs now. Where /proc is absent (not
-/// Linux) every holder is taken to be alive: the error says how to clear it.
-fn process_exists(pid: u32) -> bool {
-    let proc = Path::new("/proc");
-    !proc.is_dir() || proc.join(pid.to_string()).exists()
 }
 
 #[cfg(test)]
@@ -85,22 +74,18 @@ mod tests {
         );
         assert!(!err.contains('\n'), "one line: {err}");
         drop(first);
-        assert!(!lock.exists(), "the lock goes with its run");
         let second = RunLock::acquire(dir.path()).unwrap();
         drop(second);
     }
 
     #[test]
-    #[cfg(target_os = "linux")]
-    fn a_killed_runs_lock_is_taken_over() {
+    fn a_lock_file_left_behind_is_no_lock() {
         let dir = tempfile::tempdir().unwrap();
         let lock = dir.path().join(FILE);
-        // Above Linux's largest process id (2^22): no such process.
-        std::fs::write(&lock, "99999999").unwrap();
+        // A killed run's file: its process held the lock, not the file.
+        std::fs::write(&lock, "99999999 and more").unwrap();
         let taken = RunLock::acquire(dir.path()).unwrap();
         assert_eq!(std::fs::read_to_string(&lock).unwrap(), std::process::id().to_string());
         drop(taken);
-        std::fs::write(&lock, "not a pid").unwrap();
-        assert!(RunLock::acquire(dir.path()).is_ok(), "an unreadable lock is stale");
     }
 }

@@ -133,5 +133,6 @@ fn a_second_run_on_a_folder_being_written_is_refused() {
     // The first run's output is whole.
     let frames = sph_run::frames_reader::read_frames(&out.join("frames.parquet")).unwrap();
     assert_eq!(frames.len(), 13);
-    assert!(!out.join(sph_run::run_lock::FILE).exists());
+    // The lock went with the first run: the folder can be run again.
+    assert!(command(&out, &["--resume"]).status().unwrap().success());
 }
