@@ -34,7 +34,7 @@ use crate::error::{Error, Result};
 use crate::face_load::{self, face_load};
 use crate::field::{Field, Frame};
 use crate::frames_io::{open_frames, FrameSource};
-use crate::geometry::{Channel, GRAVITY};
+use crate::geometry::Channel;
 use crate::jump_type::{self, classify, roller, summarise, JumpType, Roller, RunSummary};
 use crate::output::{sort_rows, write_probes, ProbeRow};
 use crate::surface::{self, find_toe, surface_elevation, surface_profile};
@@ -47,7 +47,7 @@ pub const DEFAULT_SPIN_UP: f64 = 10.0;
 pub const ETA_DOWN_YT: f64 = 6.0;
 /// Height above the bed of the velocity probes \[m\].
 pub const NEAR_BED_HEIGHT: f64 = 0.01;
-/// Height above the bed of the pressure probe's kernel centre [spacings].
+/// Height above the bed of the pressure probe's kernel centre \[spacings\].
 pub const PRESSURE_POINT_SPACINGS: f64 = 0.5;
 
 /// Signal names of `probes.parquet`.
@@ -181,7 +181,7 @@ pub fn bed_pressure(field: &Field, channel: &Channel, x: f64) -> Option<f64> {
     let bed = channel.bed(x);
     let frame = field.frame();
     field.shepard(x, bed + PRESSURE_POINT_SPACINGS * channel.spacing, |j| {
-        frame.p[j] + frame.rho[j] * GRAVITY * (frame.y[j] - bed)
+        frame.pressure_carried_to(j, bed)
     })
 }
 
@@ -511,6 +511,7 @@ pub fn run(input: &Path, output: &Path, options: &Options) -> Result<Analysis> {
 mod tests {
     use super::*;
     use crate::frames_io::MemoryFrames;
+    use crate::geometry::GRAVITY;
     use crate::jump_type::RunLabel;
     use crate::test_support::{channel, lattice};
 

@@ -26,13 +26,14 @@
 //! particle's pressure carried hydrostatically to the point, `p_j + rho_j g
 //! (y_j - y)`: exact for a hydrostatic field although the kernel's support
 //! is cut by the face and the bed. A point with no water around it (the
-//! colour of those particles below [`SHEPARD_MIN_COLOUR`]) is dry and
+//! colour of those particles below
+//! [`SHEPARD_MIN_COLOUR`](crate::field::SHEPARD_MIN_COLOUR)) is dry and
 //! carries no load.
 
-use crate::field::{Field, SHEPARD_MIN_COLOUR};
+use crate::field::Field;
 use crate::geometry::{Channel, GRAVITY};
 
-/// Distance of the integration line downstream of the face [spacings].
+/// Distance of the integration line downstream of the face \[spacings\].
 pub const FACE_OFFSET_SPACINGS: f64 = 0.5;
 /// Integration points per spacing of the face's height.
 pub const FACE_POINTS_PER_SPACING: f64 = 2.0;
@@ -51,19 +52,7 @@ pub fn b_limit_load(channel: &Channel) -> f64 {
 /// module documentation); `None` where dry.
 fn pressure_beside_face(field: &Field, x_face: f64, x: f64, y: f64) -> Option<f64> {
     let frame = field.frame();
-    let kernel = field.kernel();
-    let (mut colour, mut num, mut den) = (0.0, 0.0, 0.0);
-    field.for_each_neighbour(x, y, |j, r2| {
-        if frame.x[j] < x_face {
-            return;
-        }
-        let w = kernel.w_r2(r2);
-        colour += w;
-        let wv = w / frame.rho[j];
-        num += wv * (frame.p[j] + frame.rho[j] * GRAVITY * (frame.y[j] - y));
-        den += wv;
-    });
-    (colour * field.volume() >= SHEPARD_MIN_COLOUR && den > 0.0).then(|| num / den)
+    field.shepard_of(x, y, |j| frame.x[j] >= x_face, |j| frame.pressure_carried_to(j, y))
 }
 
 /// The face's load `P_s` \[N/m\]; `None` with a flat bed.

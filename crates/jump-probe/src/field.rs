@@ -13,6 +13,7 @@
 //!   below [`SHEPARD_MIN_COLOUR`] the point is taken as dry and no value is
 //!   returned.
 
+use crate::geometry::GRAVITY;
 use crate::kernel::Wendland2D;
 
 /// Below this colour-function value a point counts as outside the fluid and
@@ -85,6 +86,13 @@ impl Frame {
         self.p.push(q.p);
         self.rho.push(q.rho);
         self.vort.push(q.vort);
+    }
+
+    /// Particle `j`'s pressure carried hydrostatically to the height `y`,
+    /// `p_j + rho_j g (y_j - y)` \[Pa\]: interpolated, exact for a
+    /// hydrostatic field whatever part of the kernel the walls cut off.
+    pub fn pressure_carried_to(&self, j: usize, y: f64) -> f64 {
+        self.p[j] + self.rho[j] * GRAVITY * (self.y[j] - y)
     }
 
     /// The particle at index `j`.
@@ -249,8 +257,23 @@ impl<'a> Field<'a> {
     /// Shepard-normalised interpolation of `value(j)` at `(px, py)`; `None`
     /// where the colour function is below [`SHEPARD_MIN_COLOUR`].
     pub fn shepard(&self, px: f64, py: f64, value: impl Fn(usize) -> f64) -> Option<f64> {
+        self.shepard_of(px, py, |_| true, value)
+    }
+
+    /// [`Field::shepard`] over the neighbours `j` with `keep(j)` only (the
+    /// colour too): the particles on one side of a solid, say.
+    pub fn shepard_of(
+        &self,
+        px: f64,
+        py: f64,
+        keep: impl Fn(usize) -> bool,
+        value: impl Fn(usize) -> f64,
+    ) -> Option<f64> {
         let (mut colour, mut num, mut den) = (0.0, 0.0, 0.0);
         self.for_each_neighbour(px, py, |j, r2| {
+            if !keep(j) {
+                return;
+            }
             let w = self.kernel.w_r2(r2);
             colour += w;
             let wv = w / self.frame.rho[j];

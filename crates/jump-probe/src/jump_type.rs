@@ -44,9 +44,9 @@ use crate::surface::{toe_levels, Profile};
 pub const A_JUMP_TOE_MARGIN_Y1: f64 = 1.0;
 /// Length of the roller window downstream of the drop's face [tailwater depths].
 pub const ROLLER_WINDOW_YT: f64 = 4.0;
-/// Particles closer than this to the lower bed are left out of the circulation [spacings].
+/// Particles closer than this to the lower bed are left out of the circulation \[spacings\].
 pub const BED_LAYER_SPACINGS: f64 = 1.0;
-/// Height of the near-bed band for the backflow test [spacings].
+/// Height of the near-bed band for the backflow test \[spacings\].
 pub const NEAR_BED_BAND_SPACINGS: f64 = 2.0;
 /// `|Gamma| / (v1 y1)` above which the roller's sense decides the type.
 pub const CIRCULATION_THRESHOLD: f64 = 0.25;

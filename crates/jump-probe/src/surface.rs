@@ -44,13 +44,13 @@ use crate::geometry::Channel;
 
 /// Colour-function level that marks the free surface.
 pub const COLOUR_THRESHOLD: f64 = 0.5;
-/// Sampling step of the colour function along a vertical line [spacings].
+/// Sampling step of the colour function along a vertical line \[spacings\].
 pub const SAMPLE_STEP_SPACINGS: f64 = 0.25;
 /// Bisection steps refining each threshold crossing.
 pub const BISECTION_STEPS: usize = 8;
-/// Wet segments thinner than this are spray [spacings].
+/// Wet segments thinner than this are spray \[spacings\].
 pub const MIN_WATER_SPACINGS: f64 = 1.0;
-/// Dry gaps up to this thickness inside the water are entrained voids [spacings].
+/// Dry gaps up to this thickness inside the water are entrained voids \[spacings\].
 pub const MAX_AIR_GAP_SPACINGS: f64 = 2.0;
 
 /// Fraction of the rise from supercritical to tailwater surface that detects the jump.
@@ -59,7 +59,7 @@ pub const TOE_DETECT_FRACTION: f64 = 0.5;
 pub const TOE_FOOT_FRACTION: f64 = 0.2;
 /// Consecutive columns above the detection level needed to detect the jump.
 pub const TOE_CONFIRM_COLUMNS: usize = 2;
-/// Columns whose rise is below this [spacings] cannot hold the toe.
+/// Columns whose rise is below this \[spacings\] cannot hold the toe.
 pub const MIN_RISE_SPACINGS: f64 = 1.0;
 
 /// The colour function along one vertical line.

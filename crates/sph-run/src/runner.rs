@@ -139,8 +139,9 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
     // Where the state comes from: this run's checkpoint, a branch's source
     // or (None) the case's initial state.
     let start = resumed.as_ref().or(branched.as_ref());
-    // Checked: nothing is written before here. A kept final state belongs
-    // to the run this one replaces.
+    // Checked: nothing is written before here (but the lock file of an
+    // existing folder). A kept final state belongs to the run this one
+    // replaces.
     std::fs::create_dir_all(&opts.out).with_context(|| format!("{}: cannot create", opts.out.display()))?;
     let _lock = match held {
         Some(lock) => lock,

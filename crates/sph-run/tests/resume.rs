@@ -118,12 +118,15 @@ fn a_second_run_on_a_folder_being_written_is_refused() {
         std::thread::sleep(Duration::from_millis(20));
     }
     let second = command(&out, &["--resume"]).output().unwrap();
-    let first_status = first.wait().unwrap();
-    assert!(first_status.success());
-    if second.status.success() {
-        // The first run ended before the second looked: nothing to refuse.
+    // Still running once the second has ended: the first wrote the folder
+    // for the whole of the second's life, which must then have been refused.
+    let first_outlived_second = first.try_wait().unwrap().is_none();
+    assert!(first.wait().unwrap().success());
+    if !first_outlived_second {
+        // The first ended before the second finished: nothing to tell.
         return;
     }
+    assert!(!second.status.success(), "two runs wrote one folder");
     let stderr = String::from_utf8_lossy(&second.stderr);
     assert!(
         stderr.contains("is writing this folder") && stderr.contains(&first.id().to_string()),
