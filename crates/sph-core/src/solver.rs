@@ -121,6 +121,20 @@ pub struct PhaseTimes {
     pub probes: f64,
 }
 
+impl PhaseTimes {
+    /// The phases by name, in the order of the step.
+    pub fn named(&self) -> [(&'static str, f64); 6] {
+        [
+            ("neighbours", self.neighbours),
+            ("turbulence", self.turbulence),
+            ("interactions", self.interactions),
+            ("smoothing", self.smoothing),
+            ("integration", self.integration),
+            ("probes", self.probes),
+        ]
+    }
+}
+
 /// A running simulation.
 pub struct Simulation {
     scene: Scene,

@@ -30,6 +30,7 @@ pub mod run_lock;
 pub mod runner;
 pub mod scenes;
 pub mod stability;
+pub mod thread_cpu;
 pub mod validation;
 pub mod vtk;
 

@@ -346,18 +346,11 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
         spray_resets: stats.spray_resets,
         max_density_deviation: stats.max_density_deviation,
         phases: {
-            let t = sim.phase_times();
-            [
-                ("neighbours", t.neighbours),
-                ("turbulence", t.turbulence),
-                ("interactions", t.interactions),
-                ("smoothing", t.smoothing),
-                ("integration", t.integration),
-                ("probes", t.probes),
-            ]
-            .iter()
-            .map(|(n, v)| (n.to_string(), *v))
-            .collect()
+            sim.phase_times()
+                .named()
+                .iter()
+                .map(|(n, v)| (n.to_string(), *v))
+                .collect()
         },
         created: stats.created,
         removed: stats.removed,
@@ -399,7 +392,18 @@ struct Progress {
     end: f64,
     started: Instant,
     last_log: std::cell::Cell<Instant>,
+    /// The log's last line: steps, loop time, phase times, thread CPU.
+    window: std::cell::RefCell<Window>,
     name: String,
+}
+
+/// What the log's last line saw, so the next one can report the interval
+/// since (a process that slows down shows it there, not in the average).
+struct Window {
+    steps: u64,
+    loop_time: Duration,
+    phases: sph_core::PhaseTimes,
+    cpu: std::collections::BTreeMap<u32, f64>,
 }
 
 impl Progress {
@@ -423,6 +427,12 @@ impl Progress {
             end,
             started: Instant::now(),
             last_log: std::cell::Cell::new(Instant::now()),
+            window: std::cell::RefCell::new(Window {
+                steps: sim.stats().steps,
+                loop_time: Duration::ZERO,
+                phases: sim.phase_times(),
+                cpu: crate::thread_cpu::thread_cpu_seconds(),
+            }),
             name: name.to_string(),
         }
     }
@@ -446,7 +456,8 @@ impl Progress {
             let elapsed = self.started.elapsed().as_secs_f64();
             let done = (sim.time() - self.start_time).max(1e-12);
             let eta = elapsed * (self.end - sim.time()) / done;
-            eprintln!("{}: {msg}, ETA {:.0} s", self.name, eta);
+            let recent = self.window.borrow_mut().advance(sim, loop_time);
+            eprintln!("{}: {msg}, ETA {:.0} s; {recent}", self.name, eta);
         }
     }
 
@@ -454,5 +465,34 @@ impl Progress {
         if let Some(bar) = &self.bar {
             bar.finish();
         }
+    }
+}
+
+impl Window {
+    /// The interval since the last reading, as text ("last 10 s: 140 steps/s,
+    /// interactions 72 %, ..., thread CPU 9.9 + 9.7 s"), and start the next.
+    fn advance(&mut self, sim: &Simulation, loop_time: Duration) -> String {
+        let now = Window {
+            steps: sim.stats().steps,
+            loop_time,
+            phases: sim.phase_times(),
+            cpu: crate::thread_cpu::thread_cpu_seconds(),
+        };
+        let wall = (now.loop_time - self.loop_time).as_secs_f64().max(1e-9);
+        let rate = (now.steps - self.steps) as f64 / wall;
+        let mut text = format!("last {wall:.0} s: {rate:.0} steps/s");
+        for ((name, t1), (_, t0)) in now.phases.named().iter().zip(self.phases.named()) {
+            let share = 100.0 * (t1 - t0) / wall;
+            if share >= 0.5 {
+                text += &format!(", {name} {share:.0} %");
+            }
+        }
+        let busy = crate::thread_cpu::busy_between(&self.cpu, &now.cpu, 0.05);
+        if !busy.is_empty() {
+            let parts: Vec<String> = busy.iter().map(|s| format!("{s:.1}")).collect();
+            text += &format!(", thread CPU {} s", parts.join(" + "));
+        }
+        *self = now;
+        text
     }
 }
