@@ -181,6 +181,18 @@ impl NeighbourList {
         )
     }
 
+    /// All the neighbours of `i` in two parts: the listed particles (below
+    /// and above i in index, ascending) and the unlisted ones (images).
+    #[inline]
+    pub fn split(&self, i: usize) -> (&[u32], &[u32]) {
+        let a = i * self.stride;
+        let listed = self.listed[i] as usize;
+        (
+            &self.list[a..a + listed],
+            &self.list[a + listed..a + self.counts[i] as usize],
+        )
+    }
+
     /// Largest j - i of a pair of listed particles j > i (0 with none): the
     /// half list of a particle reaches no further ahead among them.
     pub fn reach(&self) -> usize {
@@ -310,6 +322,9 @@ mod tests {
                 let (reals, images) = nl.upper_split(i);
                 prop_assert_eq!([reals, images].concat(), upper);
                 prop_assert!(reals.iter().all(|&j| (j as usize) < n) && images.iter().all(|&j| j as usize >= n));
+                let (listed, unlisted) = nl.split(i);
+                prop_assert_eq!([listed, unlisted].concat(), want.clone());
+                prop_assert!(listed.iter().all(|&j| (j as usize) < n) && unlisted == images);
                 for &j in reals {
                     prop_assert!(j as usize - i <= nl.reach());
                 }

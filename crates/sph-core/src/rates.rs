@@ -3,26 +3,33 @@
 //! (where a scene uses them) the moment matrix of the gradient
 //! renormalisation and the velocity gradient of the turbulence models.
 //!
-//! **Each pair once.** Every term of a pair of real particles is symmetric
-//! or antisymmetric in the pair, so the pass evaluates a pair once, from the
-//! half list of its lower index (`NeighbourList::upper_split`), and adds its terms
-//! to both particles; a pair with a wall or periodic image adds to the real
-//! particle only. To keep the sums independent of the thread count, the
-//! particles are cut into blocks of B consecutive indices, B at least the
-//! lists' reach (how far ahead in index a half list goes), so that a
-//! block's pairs touch only itself and the next block: the even blocks run
-//! in parallel, then the odd ones, and every sum receives its terms in an
-//! order fixed by the particle order alone. (The cells are numbered along
-//! the grid's short side, so the reach is about two columns of a channel.)
+//! **Every particle gathers.** Each particle evaluates the pairs of its
+//! full neighbour list and writes only its own sums: its real neighbours
+//! four at a time through the vector lanes of [`lanes`], the rest of its
+//! list and its images through the scalar [`pair`]. A pair of real
+//! particles is so evaluated twice, once from each side, but nothing is
+//! scattered, and the sums get their terms in an order fixed by the
+//! particle order alone, whatever the number of threads.
 //!
 //! The pair loop reads one packed record per neighbour ([`PairData`]: the
 //! divisions p/rho^2, m/rho and rho nu done once per particle, not once per
 //! pair) and is monomorphised over the terms a scene uses (bits of `TERMS`),
-//! so a term that is off is not even a branch in the loop. With a heavy
-//! pair (a turbulence model's velocity gradient, or the density diffusion)
-//! the real neighbours of a particle go four at a time through the vector
-//! lanes of [`lanes`] (the same terms, the additions in another order); the
-//! rest of a list, the images and the light pairs take the scalar [`pair`].
+//! so a term that is off is not even a branch in the loop.
+//!
+//! **The reference: each pair once, scalar.** Every term of a pair of real
+//! particles is odd or even in the pair, so a pass can evaluate a pair once,
+//! from the half list of its lower index (`NeighbourList::upper_split`),
+//! and add its terms to both particles (in blocks of B consecutive indices,
+//! B at least the lists' reach, the even blocks in parallel, then the odd
+//! ones, for the same thread independence). Until session 21 that was the
+//! pass, with the lanes scattering their four j-sums back; gathering
+//! instead costs the second evaluation but saves the scatter, and measured
+//! x1.0-1.04 on T1 with the mixing length, x1.10-1.13 with k-epsilon
+//! (three more sums per side) and x1.10-1.30 on the dam break, whose light
+//! pair had kept the scalar loop (BENCHMARKS.md "Session 21"). The scalar
+//! pass of each pair once stays as the tests' reference: an implementation
+//! that shares only [`pair`] with the lanes' pass, against which the tests
+//! hold it for every set of terms.
 //!
 //! Sums that need the renormalisation L_i = M_i^-1 of particle i are
 //! accumulated unrenormalised and corrected once at the end, because L_i
@@ -262,18 +269,6 @@ impl TermSet {
             moments: renorm || gradient,
         }
     }
-
-    /// Whether the real neighbours go through the lanes of [`lanes`]: with
-    /// a heavy pair, the velocity gradient of a turbulence model or the
-    /// density diffusion. There the lanes measured x1.07-1.13 on T1 with the
-    /// gradient (both spacings, k-epsilon too) and x1.19 on T1's whole step
-    /// once its midpoint pass, which has no gradient, took them too; with
-    /// the light pair of the dam break (artificial and laminar viscosity)
-    /// gathering and scattering the lanes cost what they save (x0.90-1.06
-    /// at 5k-80k, BENCHMARKS.md "Session 20"), and the scalar loop runs.
-    const fn lanes(self) -> bool {
-        self.gradient || self.diffusion
-    }
 }
 
 /// Run the pass for every real particle.
@@ -281,10 +276,8 @@ pub fn compute_rates(input: &PassInput, terms: &RateTerms, out: PassOutput) -> R
     dispatch::<true>(input, terms, out)
 }
 
-/// [`compute_rates`] with the real neighbours four at a time in lanes
-/// where the term set takes them ([`TermSet::lanes`], `LANES`) or always
-/// one at a time (the scalar loop: the reference the tests hold the lanes
-/// to).
+/// [`compute_rates`] (`LANES`: the gather with the lanes) or the reference
+/// pass, each pair once and scalar (the module's note).
 fn dispatch<const LANES: bool>(input: &PassInput, terms: &RateTerms, out: PassOutput) -> RateMaxima {
     let bit = |on: bool, b: u8| if on { b } else { 0 };
     let flags = bit(terms.viscosity > 0.0 || terms.eddy_viscosity, VISCOUS)
@@ -328,9 +321,10 @@ pub struct PairSums {
     eps_sum: Real,
 }
 
-/// Smallest block of the pass (particles). A block must also be at least
-/// the neighbour lists' reach, so that its pairs touch only itself and the
-/// next block.
+/// Fewest particles a thread takes at a time in the gather, and the
+/// smallest block of the reference pass (a block must also be at least the
+/// neighbour lists' reach, so that its pairs touch only itself and the
+/// next block).
 const MIN_BLOCK: usize = 64;
 
 /// What one pair adds to the sums of i and, with `BOTH` (a real
@@ -507,14 +501,7 @@ fn add_side<const TERMS: u8>(
 }
 
 fn run<const TERMS: u8, const LANES: bool>(input: &PassInput, terms: &RateTerms, out: PassOutput) -> RateMaxima {
-    let set = TermSet::of(TERMS);
-    let TermSet {
-        renorm,
-        gradient,
-        keps,
-        moments,
-        ..
-    } = set;
+    let keps = TermSet::of(TERMS).keps;
     let k = input.kernel;
     let w0 = k.value(0.0);
     let data = input.data;
@@ -522,26 +509,65 @@ fn run<const TERMS: u8, const LANES: bool>(input: &PassInput, terms: &RateTerms,
     let nl = input.nl;
     let none = KEpsData::default();
     let ke = |j: usize| if keps { &input.k_eps[j] } else { &none };
-
     // Each sum starts with the particle's own terms.
-    let sums = out.sums;
-    sums.resize(n, PairSums::default());
-    sums.par_iter_mut().enumerate().for_each(|(i, s)| {
+    let own = |i: usize| {
         let di = &data[i];
-        *s = PairSums {
+        PairSums {
             acc: terms.gravity,
             shepard: ShepardSum::with_self(di.vol, w0, di.vel),
             eps_sum: if keps { di.vol * w0 * ke(i).eps } else { 0.0 },
             ..PairSums::default()
-        };
-    });
+        }
+    };
+    let sums = &mut *out.sums;
+    sums.resize(n, PairSums::default());
+    if LANES {
+        sums.par_iter_mut()
+            .with_min_len(MIN_BLOCK)
+            .enumerate()
+            .for_each(|(i, si)| {
+                *si = own(i);
+                let di = &data[i];
+                let kei = ke(i);
+                let (reals, images) = nl.split(i);
+                let groups = reals.chunks_exact(lanes::LANES);
+                let rest = groups.remainder();
+                if groups.len() > 0 {
+                    let mut lane_sums = lanes::LaneSums::default();
+                    for group in groups {
+                        let js: [usize; lanes::LANES] = std::array::from_fn(|l| group[l] as usize);
+                        lanes::pair_lanes::<TERMS>(di, js.map(|j| &data[j]), kei, js.map(ke), terms, k, &mut lane_sums);
+                    }
+                    lane_sums.add_to::<TERMS>(si);
+                }
+                let mut unused = PairSums::default();
+                for &j in rest.iter().chain(images) {
+                    let j = j as usize;
+                    pair::<TERMS, false>(di, &data[j], kei, ke(j), terms, k, si, &mut unused);
+                }
+            });
+    } else {
+        sums.par_iter_mut().enumerate().for_each(|(i, s)| *s = own(i));
+        each_pair_once::<TERMS>(input, terms, sums, ke);
+    }
+    finish::<TERMS>(data, out)
+}
 
-    // Every pair once, from the half list of its lower index. Blocks of B
-    // consecutive particles, B at least the lists' reach, so that a block's
-    // pairs touch only itself and the next block: the even blocks run in
-    // parallel (block 2c owns chunk [2cB, 2cB + 2B) of the sums), then the
-    // odd ones. Each sum therefore gets its terms in an order fixed by the
-    // particle order alone, whatever the number of threads.
+/// The reference pass (the module's note): every pair once, from the half
+/// list of its lower index, added to both particles. Blocks of B
+/// consecutive particles, B at least the lists' reach, so that a block's
+/// pairs touch only itself and the next block: the even blocks run in
+/// parallel (block 2c owns chunk [2cB, 2cB + 2B) of the sums), then the odd
+/// ones. Each sum therefore gets its terms in an order fixed by the
+/// particle order alone, whatever the number of threads.
+fn each_pair_once<'a, const TERMS: u8>(
+    input: &PassInput<'a>,
+    terms: &RateTerms,
+    sums: &mut [PairSums],
+    ke: impl Fn(usize) -> &'a KEpsData + Sync,
+) {
+    let (data, nl, k) = (input.data, input.nl, input.kernel);
+    let n = sums.len();
     let block = nl.reach().max(MIN_BLOCK);
     let run_block = |first: usize, chunk: &mut [PairSums]| {
         let last = (first + block).min(n);
@@ -550,35 +576,7 @@ fn run<const TERMS: u8, const LANES: bool>(input: &PassInput, terms: &RateTerms,
             let kei = ke(i);
             let mut si = chunk[i - first];
             let (reals, images) = nl.upper_split(i);
-            // (The lane path behind a constant branch, so that the scalar
-            // instances carry no trace of it: compiled into them, never run,
-            // it made the dam break 20 % slower.)
-            let rest = if LANES && set.lanes() {
-                let groups = reals.chunks_exact(lanes::LANES);
-                let rest = groups.remainder();
-                if groups.len() > 0 {
-                    let mut lane_sums = lanes::LaneSums::default();
-                    for group in groups {
-                        let js: [usize; lanes::LANES] = std::array::from_fn(|l| group[l] as usize);
-                        lanes::pair_lanes::<TERMS>(
-                            di,
-                            js.map(|j| &data[j]),
-                            kei,
-                            js.map(ke),
-                            terms,
-                            k,
-                            &mut lane_sums,
-                            chunk,
-                            js.map(|j| j - first),
-                        );
-                    }
-                    lane_sums.add_to::<TERMS>(&mut si);
-                }
-                rest
-            } else {
-                reals
-            };
-            for &j in rest {
+            for &j in reals {
                 let j = j as usize;
                 pair::<TERMS, true>(di, &data[j], kei, ke(j), terms, k, &mut si, &mut chunk[j - first]);
             }
@@ -599,9 +597,18 @@ fn run<const TERMS: u8, const LANES: bool>(input: &PassInput, terms: &RateTerms,
             .enumerate()
             .for_each(|(c, chunk)| run_block((2 * c + 1) * block, chunk));
     }
+}
 
-    // Per particle: apply the renormalisation and write the outputs.
-    let sums = &*sums;
+/// Per particle: apply the renormalisation and write the outputs.
+fn finish<const TERMS: u8>(data: &[PairData], out: PassOutput) -> RateMaxima {
+    let TermSet {
+        renorm,
+        gradient,
+        keps,
+        moments,
+        ..
+    } = TermSet::of(TERMS);
+    let sums = &*out.sums;
     out.acc
         .par_iter_mut()
         .zip(out.drho.par_iter_mut())
@@ -858,12 +865,11 @@ mod tests {
         }
     }
 
-    /// The lanes (four real neighbours at a time) give every output of the
-    /// scalar pair loop to round-off, for each of the 64 ways of switching
-    /// the six optional terms, on the strip with wall images (the lanes run
-    /// in the 32 with a turbulence model, [`TermSet::lanes`]; the others
-    /// take the scalar loop either way); the lanes change only the order of
-    /// the additions.
+    /// The gather pass with the lanes (four real neighbours at a time)
+    /// gives every output of the reference, each pair once and scalar, to
+    /// round-off, for each of the 64 ways of switching the six optional
+    /// terms, on the strip with wall images (images of i itself among
+    /// them): the two differ only in the order of the additions.
     #[test]
     fn lanes_equal_the_scalar_pair_for_every_term_set() {
         let (p, kernel, nl) = strip();
@@ -872,7 +878,7 @@ mod tests {
         pack(&p, 1e-3, &mut data);
         let mut ke_data = Vec::new();
         pack_k_epsilon(&p, &mut ke_data);
-        let grouped = (0..n).filter(|&i| nl.upper_split(i).0.len() >= lanes::LANES).count();
+        let grouped = (0..n).filter(|&i| nl.split(i).0.len() >= 4 * lanes::LANES).count();
         assert!(grouped > n / 2, "only {grouped} of {n} particles have a lane group");
         for set in 0..64u32 {
             let on = |b: u32| set & (1 << b) != 0;
@@ -900,13 +906,14 @@ mod tests {
         }
     }
 
-    /// The symmetric pass (each pair once, applied to both particles, in
-    /// colour blocks) gives every output of the plain gather over the full
-    /// lists, written here from the paper's formulas, on a disordered patch
-    /// with wall images below y = 0 (images of i itself among them), with
-    /// every term on; and the same bits on 1 and 2 threads.
+    /// Both passes (the gather with the lanes, and the reference: each
+    /// pair once, applied to both particles, in colour blocks) give every
+    /// output of the plain gather over the full lists, written here from
+    /// the paper's formulas, on a disordered patch with wall images below
+    /// y = 0 (images of i itself among them), with every term on; and the
+    /// same bits on 1 and 2 threads.
     #[test]
-    fn symmetric_pass_equals_the_gather_over_full_lists() {
+    fn both_passes_equal_the_formulas_over_full_lists() {
         let (p, kernel, nl) = strip();
         let n = p.n_real;
         let dx = 0.01;
@@ -930,110 +937,115 @@ mod tests {
                 delta_c0_h: 0.1 * 20.0 * kernel.h(),
                 hydrostatic_density_gradient: g_rho,
             };
-            let run_pass = |threads: usize| {
-                let mut o = (
-                    vec![Vec2::zeros(); n],
-                    vec![0.0; n],
-                    vec![Vec2::zeros(); n],
-                    vec![0.0; n],
-                    vec![Vec2::zeros(); n],
-                    vec![Mat2::zeros(); n],
-                    vec![VelocityGradient::default(); n],
-                    vec![KEpsSums::default(); n],
-                );
-                let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
-                pool.install(|| {
-                    compute_rates(
-                        &PassInput {
-                            data: &data,
-                            k_eps: &ke_data,
-                            nl: &nl,
-                            kernel: &kernel,
-                        },
-                        &terms,
-                        PassOutput {
-                            acc: &mut o.0,
-                            drho: &mut o.1,
-                            smoothed_vel: &mut o.2,
-                            fluid_support: &mut o.3,
-                            concentration_gradient: &mut o.4,
-                            correction: &mut o.5,
-                            gradient: &mut o.6,
-                            k_eps: &mut o.7,
-                            sums: &mut Vec::new(),
-                        },
-                    )
-                });
-                o
-            };
-            let one = run_pass(1);
-            let two = run_pass(2);
-            assert!(one.0 == two.0 && one.1 == two.1 && one.2 == two.2 && one.7 == two.7);
+            for lanes in [true, false] {
+                let run_pass = |threads: usize| {
+                    let mut o = (
+                        vec![Vec2::zeros(); n],
+                        vec![0.0; n],
+                        vec![Vec2::zeros(); n],
+                        vec![0.0; n],
+                        vec![Vec2::zeros(); n],
+                        vec![Mat2::zeros(); n],
+                        vec![VelocityGradient::default(); n],
+                        vec![KEpsSums::default(); n],
+                    );
+                    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+                    pool.install(|| {
+                        let pass = if lanes { dispatch::<true> } else { dispatch::<false> };
+                        pass(
+                            &PassInput {
+                                data: &data,
+                                k_eps: &ke_data,
+                                nl: &nl,
+                                kernel: &kernel,
+                            },
+                            &terms,
+                            PassOutput {
+                                acc: &mut o.0,
+                                drho: &mut o.1,
+                                smoothed_vel: &mut o.2,
+                                fluid_support: &mut o.3,
+                                concentration_gradient: &mut o.4,
+                                correction: &mut o.5,
+                                gradient: &mut o.6,
+                                k_eps: &mut o.7,
+                                sums: &mut Vec::new(),
+                            },
+                        )
+                    });
+                    o
+                };
+                let one = run_pass(1);
+                let two = run_pass(2);
+                assert!(one.0 == two.0 && one.1 == two.1 && one.2 == two.2 && one.7 == two.7);
 
-            let h_sq = kernel.h() * kernel.h();
-            let close_v = |a: Vec2, b: Vec2, scale: Real| (a - b).norm() <= 1e-10 * scale;
-            for i in 0..n {
-                let (xi, vi, ri) = (p.pos[i], p.vel[i], p.rho[i]);
-                let (mut acc, mut drho, mut b, mut m) = (gravity, 0.0, Mat2::zeros(), Mat2::zeros());
-                let (mut wv, mut ws) = (
-                    p.mass[i] / ri * kernel.value(0.0) * vi,
-                    p.mass[i] / ri * kernel.value(0.0),
-                );
-                let (mut support, mut grad_c, mut dk) = (0.0, Vec2::zeros(), 0.0);
-                let (mut acc_scale, mut drho_scale) = (gravity.norm(), 0.0);
-                for &j in nl.of(i) {
-                    let j = j as usize;
-                    let rij = xi - p.pos[j];
-                    let r = rij.norm();
-                    if r >= kernel.support() {
-                        continue;
+                let h_sq = kernel.h() * kernel.h();
+                let close_v = |a: Vec2, b: Vec2, scale: Real| (a - b).norm() <= 1e-10 * scale;
+                for i in 0..n {
+                    let (xi, vi, ri) = (p.pos[i], p.vel[i], p.rho[i]);
+                    let (mut acc, mut drho, mut b, mut m) = (gravity, 0.0, Mat2::zeros(), Mat2::zeros());
+                    let (mut wv, mut ws) = (
+                        p.mass[i] / ri * kernel.value(0.0) * vi,
+                        p.mass[i] / ri * kernel.value(0.0),
+                    );
+                    let (mut support, mut grad_c, mut dk) = (0.0, Vec2::zeros(), 0.0);
+                    let (mut acc_scale, mut drho_scale) = (gravity.norm(), 0.0);
+                    for &j in nl.of(i) {
+                        let j = j as usize;
+                        let rij = xi - p.pos[j];
+                        let r = rij.norm();
+                        if r >= kernel.support() {
+                            continue;
+                        }
+                        let (w, f) = kernel.value_and_gradient_factor(r * r);
+                        let grad = rij * f;
+                        let (vj, rj, mj) = (p.vel[j], p.rho[j], p.mass[j]);
+                        let vij = vi - vj;
+                        let pi_ij = -20.0 * 0.1 * kernel.h() * vij.dot(&rij).min(0.0)
+                            / (r * r + 0.01 * h_sq)
+                            / (0.5 * (ri + rj));
+                        let pressure = -mj * (p.p[i] / (ri * ri) + p.p[j] / (rj * rj) + pi_ij) * grad;
+                        let mu_sum = ri * (nu + p.nu_t[i]) + rj * (nu + p.nu_t[j]);
+                        let visc =
+                            mj / rj * mu_sum / ri * f * r * r / (r * r + VISCOUS_ETA_SQ * h_sq) * (vi - p.vel_visc[j]);
+                        acc += pressure + visc;
+                        acc_scale += pressure.norm() + visc.norm();
+                        if renormalise {
+                            b += mj * vij * grad.transpose();
+                        } else {
+                            drho += mj * vij.dot(&grad);
+                        }
+                        let psi = ri - rj - g_rho.dot(&rij);
+                        drho += 2.0 * 0.1 * 20.0 * kernel.h() * psi * f * r * r / (r * r + 0.01 * h_sq) * mj / rj;
+                        drho_scale += (mj * vij.dot(&grad)).abs();
+                        m -= mj / rj * f * rij * rij.transpose();
+                        wv += mj / rj * w * vj;
+                        ws += mj / rj * w;
+                        if p.id[j] != p.id[i] {
+                            support += mj / rj * w;
+                        }
+                        grad_c += mj / rj * grad;
+                        dk += mj * 2.0 * (p.nu_t[i] + p.nu_t[j]) / (ri + rj) * f * r * r
+                            / (r * r + VISCOUS_ETA_SQ * h_sq)
+                            * (p.k[i] - p.k[j]);
                     }
-                    let (w, f) = kernel.value_and_gradient_factor(r * r);
-                    let grad = rij * f;
-                    let (vj, rj, mj) = (p.vel[j], p.rho[j], p.mass[j]);
-                    let vij = vi - vj;
-                    let pi_ij =
-                        -20.0 * 0.1 * kernel.h() * vij.dot(&rij).min(0.0) / (r * r + 0.01 * h_sq) / (0.5 * (ri + rj));
-                    let pressure = -mj * (p.p[i] / (ri * ri) + p.p[j] / (rj * rj) + pi_ij) * grad;
-                    let mu_sum = ri * (nu + p.nu_t[i]) + rj * (nu + p.nu_t[j]);
-                    let visc =
-                        mj / rj * mu_sum / ri * f * r * r / (r * r + VISCOUS_ETA_SQ * h_sq) * (vi - p.vel_visc[j]);
-                    acc += pressure + visc;
-                    acc_scale += pressure.norm() + visc.norm();
                     if renormalise {
-                        b += mj * vij * grad.transpose();
-                    } else {
-                        drho += mj * vij.dot(&grad);
+                        drho += correction_from_moment(m).component_mul(&b).sum();
                     }
-                    let psi = ri - rj - g_rho.dot(&rij);
-                    drho += 2.0 * 0.1 * 20.0 * kernel.h() * psi * f * r * r / (r * r + 0.01 * h_sq) * mj / rj;
-                    drho_scale += (mj * vij.dot(&grad)).abs();
-                    m -= mj / rj * f * rij * rij.transpose();
-                    wv += mj / rj * w * vj;
-                    ws += mj / rj * w;
-                    if p.id[j] != p.id[i] {
-                        support += mj / rj * w;
-                    }
-                    grad_c += mj / rj * grad;
-                    dk += mj * 2.0 * (p.nu_t[i] + p.nu_t[j]) / (ri + rj) * f * r * r / (r * r + VISCOUS_ETA_SQ * h_sq)
-                        * (p.k[i] - p.k[j]);
+                    assert!(close_v(one.0[i], acc, acc_scale), "acc {i}: {} vs {acc}", one.0[i]);
+                    assert!(
+                        (one.1[i] - drho).abs() <= 1e-9 * drho_scale,
+                        "drho {i}: {} vs {drho}",
+                        one.1[i]
+                    );
+                    assert!(close_v(one.2[i], wv / ws, vi.norm() + 1.0), "XSPH average {i}");
+                    assert!((one.3[i] - support).abs() <= 1e-12, "support {i}");
+                    assert!(close_v(one.4[i], grad_c, 1.0 / dx), "concentration gradient {i}");
+                    assert!(
+                        (one.7[i].diffusion_k - dk).abs() <= 1e-9 * (1.0 + dk.abs()),
+                        "k diffusion {i}"
+                    );
                 }
-                if renormalise {
-                    drho += correction_from_moment(m).component_mul(&b).sum();
-                }
-                assert!(close_v(one.0[i], acc, acc_scale), "acc {i}: {} vs {acc}", one.0[i]);
-                assert!(
-                    (one.1[i] - drho).abs() <= 1e-9 * drho_scale,
-                    "drho {i}: {} vs {drho}",
-                    one.1[i]
-                );
-                assert!(close_v(one.2[i], wv / ws, vi.norm() + 1.0), "XSPH average {i}");
-                assert!((one.3[i] - support).abs() <= 1e-12, "support {i}");
-                assert!(close_v(one.4[i], grad_c, 1.0 / dx), "concentration gradient {i}");
-                assert!(
-                    (one.7[i].diffusion_k - dk).abs() <= 1e-9 * (1.0 + dk.abs()),
-                    "k diffusion {i}"
-                );
             }
         }
     }

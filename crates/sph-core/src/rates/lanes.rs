@@ -1,7 +1,9 @@
 //! Four real neighbours of a particle at once: the pair terms of
 //! [`super::pair`] with every per-pair quantity an `f64x4`, four lanes of
 //! one AVX2 register (the square root and the pair's one division
-//! included).
+//! included). Only particle i receives the terms: the lanes serve the
+//! gather pass, where every particle evaluates the pairs of its full list
+//! (see the note of [`super`]).
 //!
 //! The terms are those of the scalar pair, written once more lane-wise;
 //! the test `lanes_equal_the_scalar_pair_for_every_term_set` holds the two
@@ -86,12 +88,13 @@ impl LaneSums {
         add_n(&mut self.grad_c, &o.grad_c);
     }
 
-    /// Add, of every sum, what `lane` takes of its lanes (one lane, or
-    /// their sum) to a particle's sums. Between real particles the support
-    /// and the Shepard weight receive the same terms.
+    /// Add the four lanes' sums to particle i's sums (at the end of its
+    /// list). Between real particles the support and the Shepard weight
+    /// receive the same terms.
     #[inline(always)]
-    fn add_to_sums<const TERMS: u8>(&self, s: &mut PairSums, lane: impl Fn(V) -> Real) {
+    pub fn add_to<const TERMS: u8>(&self, s: &mut PairSums) {
         let t = TermSet::of(TERMS);
+        let lane = |v: V| v.reduce_add();
         let mat = |m: &[V; 4]| Mat2::new(lane(m[0]), lane(m[1]), lane(m[2]), lane(m[3]));
         let vec = |v: &[V; 2]| Vec2::new(lane(v[0]), lane(v[1]));
         s.acc += vec(&self.acc);
@@ -118,12 +121,6 @@ impl LaneSums {
         s.support += weight;
         s.grad_c += vec(&self.grad_c);
     }
-
-    /// Add the four lanes' sums to particle i's sums (at the end of its list).
-    #[inline(always)]
-    pub fn add_to<const TERMS: u8>(&self, s: &mut PairSums) {
-        self.add_to_sums::<TERMS>(s, |v| v.reduce_add());
-    }
 }
 
 /// The per-pair quantities of four pairs (the scalar pair's names).
@@ -148,10 +145,8 @@ struct PairLanes {
 }
 
 /// Four pairs (i, j_l) of real particles: their terms are added to i's
-/// lane sums `si` and to each j_l's sums, `chunk[js[l]]`. The j_l are
-/// distinct and differ from i, as in a neighbour list.
+/// lane sums `si` (the j_l take the pairs from their own lists).
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
 pub fn pair_lanes<const TERMS: u8>(
     di: &PairData,
     dj: [&PairData; LANES],
@@ -160,8 +155,6 @@ pub fn pair_lanes<const TERMS: u8>(
     terms: &RateTerms,
     k: &WendlandC2,
     si: &mut LaneSums,
-    chunk: &mut [PairSums],
-    js: [usize; LANES],
 ) {
     let t = TermSet::of(TERMS);
     let one = f64x4::ONE;
@@ -236,9 +229,8 @@ pub fn pair_lanes<const TERMS: u8>(
         div,
         dd,
     };
-    let for_i = side::<TERMS>(
+    let for_i = side_i::<TERMS>(
         &pairs,
-        1.0,
         f64x4::splat(di.inv_rho),
         gather(&dj, |d| d.mass),
         gather(&dj, |d| d.vol),
@@ -246,33 +238,20 @@ pub fn pair_lanes<const TERMS: u8>(
         if t.keps { gather(&kej, |e| e.eps) } else { zero },
     );
     si.add::<TERMS>(&for_i);
-    let for_j = side::<TERMS>(
-        &pairs,
-        -1.0,
-        gather(&dj, |d| d.inv_rho),
-        f64x4::splat(di.mass),
-        f64x4::splat(di.vol),
-        [f64x4::splat(di.vel.x), f64x4::splat(di.vel.y)],
-        f64x4::splat(kei.eps),
-    );
-    for (l, &j) in js.iter().enumerate() {
-        for_j.add_to_sums::<TERMS>(&mut chunk[j], |v| v.to_array()[l]);
-    }
 }
 
-/// What four pairs add to one side: `own` is i (sign +1, the pairs' r and
-/// gradW as computed) or the j_l (sign -1); `m`, `vol`, `vel`, `eps` are
-/// the other side's, lane by lane.
+/// What four pairs add to particle i: `own_inv_rho` is i's 1/rho; `m`,
+/// `vol`, `vel`, `eps` are the neighbours', lane by lane.
 #[inline(always)]
-fn side<const TERMS: u8>(p: &PairLanes, sign: Real, own_inv_rho: V, m: V, vol: V, vel: [V; 2], eps: V) -> LaneSums {
+fn side_i<const TERMS: u8>(p: &PairLanes, own_inv_rho: V, m: V, vol: V, vel: [V; 2], eps: V) -> LaneSums {
     let t = TermSet::of(TERMS);
-    let mc = sign * m * p.c;
+    let mc = m * p.c;
     let mut s = LaneSums {
         acc: [-(mc * p.gx), -(mc * p.gy)],
         ..LaneSums::default()
     };
     if t.viscous {
-        let visc = sign * (vol * p.mu * own_inv_rho);
+        let visc = vol * p.mu * own_inv_rho;
         s.acc[0] += visc * p.vvx;
         s.acc[1] += visc * p.vvy;
     }
@@ -287,7 +266,7 @@ fn side<const TERMS: u8>(p: &PairLanes, sign: Real, own_inv_rho: V, m: V, vol: V
         s.drho = m * p.div;
     }
     if t.diffusion {
-        s.drho += sign * p.dd * vol;
+        s.drho += p.dd * vol;
     }
     if t.moments {
         let fv = -vol * p.f;
@@ -307,13 +286,12 @@ fn side<const TERMS: u8>(p: &PairLanes, sign: Real, own_inv_rho: V, m: V, vol: V
         ];
     }
     if t.keps {
-        s.dk = sign * m * p.dk;
-        s.de = sign * m * p.de;
+        s.dk = m * p.dk;
+        s.de = m * p.de;
         s.eps_sum = vol * p.w * eps;
     }
     s.weight = vol * p.w;
     s.weighted = [s.weight * vel[0], s.weight * vel[1]];
-    let sv = sign * vol;
-    s.grad_c = [sv * p.gx, sv * p.gy];
+    s.grad_c = [vol * p.gx, vol * p.gy];
     s
 }
