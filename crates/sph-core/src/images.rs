@@ -195,6 +195,7 @@ impl ImageSet {
             .zip(image_mass.par_iter_mut())
             .zip(image_id.par_iter_mut())
             .zip(self.sources.par_iter().zip(self.maps.par_iter()))
+            .with_min_len(crate::par::LIGHT)
             .for_each(|((((((x, (v, vv)), p), rho), m), id), (&s, map))| {
                 let s = s as usize;
                 let xs = real_pos[s];
@@ -228,6 +229,7 @@ impl ImageSet {
             image
                 .par_iter_mut()
                 .zip(self.sources.par_iter())
+                .with_min_len(crate::par::LIGHT)
                 .for_each(|(x, &s)| *x = real[s as usize]);
         }
     }

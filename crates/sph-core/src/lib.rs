@@ -20,11 +20,12 @@
 //! `mixing_length`, `k_epsilon`, `turbulence`; boundaries: `images`,
 //! `ghost_walls`, `wall_function` (log-law shear of a smooth wall behind
 //! free-slip ghosts), `periodic`, `inflow`, `outflow`, `buffers`; the step
-//! loop: `neighbours`, `rates` (the fused pair pass: one loop over each
-//! pair once per stage gives the accelerations, the density rate, the XSPH
-//! average, the renormalisation matrix and the velocity gradient the
-//! turbulence models read; `rates::lanes` takes four neighbours at a time
-//! in vector lanes where a turbulence model is on), `timestep`, `solver`;
+//! loop: `neighbours`, `rates` (the fused pair pass: one gather over each
+//! particle's neighbours per stage gives the accelerations, the density
+//! rate, the XSPH average, the renormalisation matrix and the velocity
+//! gradient the turbulence models read; `rates::lanes` takes four real
+//! neighbours at a time in vector lanes), `timestep`, `solver`, `par`
+//! (how finely the parallel loops split);
 //! output: `vorticity`, `point_probes`
 //! (pressure and velocity at fixed points averaged over every step of an
 //! output interval, free of the acoustic noise a frame samples).
@@ -63,6 +64,7 @@ mod mixing_length;
 mod momentum;
 mod neighbours;
 mod outflow;
+mod par;
 mod particles;
 mod periodic;
 mod point_probes;

@@ -201,8 +201,6 @@ pub struct PassOutput<'a> {
     /// k-epsilon sums (written only with `RateTerms::k_epsilon`, but always
     /// one entry per real particle).
     pub k_eps: &'a mut [KEpsSums],
-    /// Scratch of the pair sums (resized to the real particles).
-    pub sums: &'a mut Vec<PairSums>,
 }
 
 /// Maxima over the real particles, for the time step and blow-up checks.
@@ -519,38 +517,35 @@ fn run<const TERMS: u8, const LANES: bool>(input: &PassInput, terms: &RateTerms,
             ..PairSums::default()
         }
     };
-    let sums = &mut *out.sums;
-    sums.resize(n, PairSums::default());
     if LANES {
-        sums.par_iter_mut()
-            .with_min_len(MIN_BLOCK)
-            .enumerate()
-            .for_each(|(i, si)| {
-                *si = own(i);
-                let di = &data[i];
-                let kei = ke(i);
-                let (reals, images) = nl.split(i);
-                let groups = reals.chunks_exact(lanes::LANES);
-                let rest = groups.remainder();
-                if groups.len() > 0 {
-                    let mut lane_sums = lanes::LaneSums::default();
-                    for group in groups {
-                        let js: [usize; lanes::LANES] = std::array::from_fn(|l| group[l] as usize);
-                        lanes::pair_lanes::<TERMS>(di, js.map(|j| &data[j]), kei, js.map(ke), terms, k, &mut lane_sums);
-                    }
-                    lane_sums.add_to::<TERMS>(si);
+        // The sums live only while the particle's outputs are written.
+        finish::<TERMS>(data, out, |i| {
+            let mut si = own(i);
+            let di = &data[i];
+            let kei = ke(i);
+            let (reals, images) = nl.split(i);
+            let groups = reals.chunks_exact(lanes::LANES);
+            let rest = groups.remainder();
+            if groups.len() > 0 {
+                let mut lane_sums = lanes::LaneSums::default();
+                for group in groups {
+                    let js: [usize; lanes::LANES] = std::array::from_fn(|l| group[l] as usize);
+                    lanes::pair_lanes::<TERMS>(di, js.map(|j| &data[j]), kei, js.map(ke), terms, k, &mut lane_sums);
                 }
-                let mut unused = PairSums::default();
-                for &j in rest.iter().chain(images) {
-                    let j = j as usize;
-                    pair::<TERMS, false>(di, &data[j], kei, ke(j), terms, k, si, &mut unused);
-                }
-            });
+                lane_sums.add_to::<TERMS>(&mut si);
+            }
+            let mut unused = PairSums::default();
+            for &j in rest.iter().chain(images) {
+                let j = j as usize;
+                pair::<TERMS, false>(di, &data[j], kei, ke(j), terms, k, &mut si, &mut unused);
+            }
+            si
+        })
     } else {
-        sums.par_iter_mut().enumerate().for_each(|(i, s)| *s = own(i));
-        each_pair_once::<TERMS>(input, terms, sums, ke);
+        let mut sums: Vec<PairSums> = (0..n).into_par_iter().map(own).collect();
+        each_pair_once::<TERMS>(input, terms, &mut sums, ke);
+        finish::<TERMS>(data, out, |i| sums[i])
     }
-    finish::<TERMS>(data, out)
 }
 
 /// The reference pass (the module's note): every pair once, from the half
@@ -600,7 +595,13 @@ fn each_pair_once<'a, const TERMS: u8>(
 }
 
 /// Per particle: apply the renormalisation and write the outputs.
-fn finish<const TERMS: u8>(data: &[PairData], out: PassOutput) -> RateMaxima {
+/// `sum_of(i)`: particle i's sums (gathered there, or read from the
+/// reference pass's array).
+fn finish<const TERMS: u8>(
+    data: &[PairData],
+    out: PassOutput,
+    sum_of: impl Fn(usize) -> PairSums + Sync,
+) -> RateMaxima {
     let TermSet {
         renorm,
         gradient,
@@ -608,7 +609,6 @@ fn finish<const TERMS: u8>(data: &[PairData], out: PassOutput) -> RateMaxima {
         moments,
         ..
     } = TermSet::of(TERMS);
-    let sums = &*out.sums;
     out.acc
         .par_iter_mut()
         .zip(out.drho.par_iter_mut())
@@ -621,9 +621,10 @@ fn finish<const TERMS: u8>(data: &[PairData], out: PassOutput) -> RateMaxima {
                 .zip(out.k_eps.par_iter_mut()),
         )
         .enumerate()
+        .with_min_len(MIN_BLOCK)
         .map(
             |(i, ((((acc_out, drho_out), (sm_out, support_out)), grad_c_out), ((l_out, g_out), ke_out)))| {
-                let s = &sums[i];
+                let s = &sum_of(i);
                 let mut drho = s.drho;
                 if moments {
                     let l = correction_from_moment(s.m);
@@ -753,7 +754,6 @@ mod tests {
                 correction: &mut o.correction,
                 gradient: &mut o.gradient,
                 k_eps: &mut o.k_eps,
-                sums: &mut Vec::new(),
             },
         );
         o
@@ -969,7 +969,6 @@ mod tests {
                                 correction: &mut o.5,
                                 gradient: &mut o.6,
                                 k_eps: &mut o.7,
-                                sums: &mut Vec::new(),
                             },
                         )
                     });

@@ -35,8 +35,7 @@ use crate::particles::{Kind, Particles, PermuteScratch};
 use crate::point_probes::{PointProbes, ProbeField, ProbeRows};
 use crate::pressure_smoothing::{blend, smoothed_pressure};
 use crate::rates::{
-    compute_rates, pack, pack_k_epsilon, KEpsData, KEpsSums, PairData, PairSums, PassInput, PassOutput, RateMaxima,
-    RateTerms,
+    compute_rates, pack, pack_k_epsilon, KEpsData, KEpsSums, PairData, PassInput, PassOutput, RateMaxima, RateTerms,
 };
 use crate::scene::Scene;
 use crate::state::SolverState;
@@ -164,7 +163,6 @@ pub struct Simulation {
     k_eps_data: Vec<KEpsData>,
     k_eps_sums: Vec<KEpsSums>,
     /// Scratch of the symmetric pair pass.
-    pair_sums: Vec<PairSums>,
     scratch: Vec<Real>,
     /// Density relaxation: kernel-sum density of the real particles and
     /// surface flags of all (images take their source's).
@@ -249,7 +247,6 @@ impl Simulation {
             pair_data: Vec::new(),
             k_eps_data: Vec::new(),
             k_eps_sums: Vec::new(),
-            pair_sums: Vec::new(),
             scratch: Vec::new(),
             kernel_density: Vec::new(),
             surface: Vec::new(),
@@ -762,7 +759,6 @@ impl Simulation {
                 correction: &mut self.correction,
                 gradient: &mut self.gradients,
                 k_eps: &mut self.k_eps_sums,
-                sums: &mut self.pair_sums,
             },
         );
         self.phases.interactions += started.elapsed().as_secs_f64();
