@@ -2,7 +2,8 @@
 //! Drho_i/Dt = sum_j m_j (v_i - v_j) . gradW^_ij.
 //!
 //! A pair's v_ij . gradW_ij is the same seen from j (both factors change
-//! sign), so the symmetric pass gives i m_j times it and j m_i times it; with
+//! sign): i gains m_j times it and j m_i times it (the reference pass of
+//! `rates` takes it once for both; the gather computes it from each side); with
 //! renormalisation L_i is applied once per particle to the sum
 //! B_i = sum_j m_j v_ij gradW_ij^T (see `rates`).
 
