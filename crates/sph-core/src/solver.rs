@@ -162,7 +162,7 @@ pub struct Simulation {
     pair_data: Vec<PairData>,
     k_eps_data: Vec<KEpsData>,
     k_eps_sums: Vec<KEpsSums>,
-    /// Scratch of the symmetric pair pass.
+    /// Scratch of the pressure smoothing (the smoothed pressures).
     scratch: Vec<Real>,
     /// Density relaxation: kernel-sum density of the real particles and
     /// surface flags of all (images take their source's).

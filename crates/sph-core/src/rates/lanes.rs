@@ -60,34 +60,6 @@ pub struct LaneSums {
 }
 
 impl LaneSums {
-    /// Add `o` lane-wise, the sums the term set writes only.
-    #[inline(always)]
-    fn add<const TERMS: u8>(&mut self, o: &Self) {
-        let t = TermSet::of(TERMS);
-        let add_n = |s: &mut [V], o: &[V]| s.iter_mut().zip(o).for_each(|(s, o)| *s += *o);
-        add_n(&mut self.acc, &o.acc);
-        if t.renorm {
-            add_n(&mut self.b, &o.b);
-        }
-        if !t.renorm || t.diffusion {
-            self.drho += o.drho;
-        }
-        if t.moments {
-            add_n(&mut self.m, &o.m);
-        }
-        if t.gradient {
-            add_n(&mut self.a, &o.a);
-        }
-        if t.keps {
-            self.dk += o.dk;
-            self.de += o.de;
-            self.eps_sum += o.eps_sum;
-        }
-        add_n(&mut self.weighted, &o.weighted);
-        self.weight += o.weight;
-        add_n(&mut self.grad_c, &o.grad_c);
-    }
-
     /// Add the four lanes' sums to particle i's sums (at the end of its
     /// list). Between real particles the support and the Shepard weight
     /// receive the same terms.
@@ -229,7 +201,8 @@ pub fn pair_lanes<const TERMS: u8>(
         div,
         dd,
     };
-    let for_i = side_i::<TERMS>(
+    add_side_i::<TERMS>(
+        si,
         &pairs,
         f64x4::splat(di.inv_rho),
         gather(&dj, |d| d.mass),
@@ -237,61 +210,75 @@ pub fn pair_lanes<const TERMS: u8>(
         [gather(&dj, |d| d.vel.x), gather(&dj, |d| d.vel.y)],
         if t.keps { gather(&kej, |e| e.eps) } else { zero },
     );
-    si.add::<TERMS>(&for_i);
 }
 
-/// What four pairs add to particle i: `own_inv_rho` is i's 1/rho; `m`,
-/// `vol`, `vel`, `eps` are the neighbours', lane by lane.
+/// Add what four pairs give particle i to its lane sums `s`:
+/// `own_inv_rho` is i's 1/rho; `m`, `vol`, `vel`, `eps` are the
+/// neighbours', lane by lane. Each term is formed whole, then added.
 #[inline(always)]
-fn side_i<const TERMS: u8>(p: &PairLanes, own_inv_rho: V, m: V, vol: V, vel: [V; 2], eps: V) -> LaneSums {
+#[allow(clippy::too_many_arguments)]
+fn add_side_i<const TERMS: u8>(s: &mut LaneSums, p: &PairLanes, own_inv_rho: V, m: V, vol: V, vel: [V; 2], eps: V) {
     let t = TermSet::of(TERMS);
+    let add4 = |s: &mut [V; 4], o: [V; 4]| s.iter_mut().zip(o).for_each(|(s, o)| *s += o);
     let mc = m * p.c;
-    let mut s = LaneSums {
-        acc: [-(mc * p.gx), -(mc * p.gy)],
-        ..LaneSums::default()
-    };
+    let mut acc = [-(mc * p.gx), -(mc * p.gy)];
     if t.viscous {
         let visc = vol * p.mu * own_inv_rho;
-        s.acc[0] += visc * p.vvx;
-        s.acc[1] += visc * p.vvy;
+        acc[0] += visc * p.vvx;
+        acc[1] += visc * p.vvy;
     }
+    s.acc[0] += acc[0];
+    s.acc[1] += acc[1];
     if t.renorm {
-        s.b = [
-            m * (p.vx * p.gx),
-            m * (p.vx * p.gy),
-            m * (p.vy * p.gx),
-            m * (p.vy * p.gy),
-        ];
-    } else {
-        s.drho = m * p.div;
+        add4(
+            &mut s.b,
+            [
+                m * (p.vx * p.gx),
+                m * (p.vx * p.gy),
+                m * (p.vy * p.gx),
+                m * (p.vy * p.gy),
+            ],
+        );
     }
-    if t.diffusion {
-        s.drho += p.dd * vol;
+    if !t.renorm || t.diffusion {
+        let mut drho = if t.renorm { f64x4::ZERO } else { m * p.div };
+        if t.diffusion {
+            drho += p.dd * vol;
+        }
+        s.drho += drho;
     }
     if t.moments {
         let fv = -vol * p.f;
-        s.m = [
-            fv * (p.rx * p.rx),
-            fv * (p.rx * p.ry),
-            fv * (p.ry * p.rx),
-            fv * (p.ry * p.ry),
-        ];
+        add4(
+            &mut s.m,
+            [
+                fv * (p.rx * p.rx),
+                fv * (p.rx * p.ry),
+                fv * (p.ry * p.rx),
+                fv * (p.ry * p.ry),
+            ],
+        );
     }
     if t.gradient {
-        s.a = [
-            vol * (-p.vvx * p.gx),
-            vol * (-p.vvx * p.gy),
-            vol * (-p.vvy * p.gx),
-            vol * (-p.vvy * p.gy),
-        ];
+        add4(
+            &mut s.a,
+            [
+                vol * (-p.vvx * p.gx),
+                vol * (-p.vvx * p.gy),
+                vol * (-p.vvy * p.gx),
+                vol * (-p.vvy * p.gy),
+            ],
+        );
     }
     if t.keps {
-        s.dk = m * p.dk;
-        s.de = m * p.de;
-        s.eps_sum = vol * p.w * eps;
+        s.dk += m * p.dk;
+        s.de += m * p.de;
+        s.eps_sum += vol * p.w * eps;
     }
-    s.weight = vol * p.w;
-    s.weighted = [s.weight * vel[0], s.weight * vel[1]];
-    s.grad_c = [vol * p.gx, vol * p.gy];
-    s
+    let weight = vol * p.w;
+    s.weight += weight;
+    s.weighted[0] += weight * vel[0];
+    s.weighted[1] += weight * vel[1];
+    s.grad_c[0] += vol * p.gx;
+    s.grad_c[1] += vol * p.gy;
 }
