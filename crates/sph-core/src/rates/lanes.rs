@@ -219,7 +219,13 @@ pub fn pair_lanes<const TERMS: u8>(
 #[allow(clippy::too_many_arguments)]
 fn add_side_i<const TERMS: u8>(s: &mut LaneSums, p: &PairLanes, own_inv_rho: V, m: V, vol: V, vel: [V; 2], eps: V) {
     let t = TermSet::of(TERMS);
-    let add4 = |s: &mut [V; 4], o: [V; 4]| s.iter_mut().zip(o).for_each(|(s, o)| *s += o);
+    // s += k x y^T, a 2 x 2 matrix as four lanes in the order 00, 01, 10, 11.
+    let add_outer = |s: &mut [V; 4], k: V, x: [V; 2], y: [V; 2]| {
+        s[0] += k * (x[0] * y[0]);
+        s[1] += k * (x[0] * y[1]);
+        s[2] += k * (x[1] * y[0]);
+        s[3] += k * (x[1] * y[1]);
+    };
     let mc = m * p.c;
     let mut acc = [-(mc * p.gx), -(mc * p.gy)];
     if t.viscous {
@@ -230,15 +236,7 @@ fn add_side_i<const TERMS: u8>(s: &mut LaneSums, p: &PairLanes, own_inv_rho: V, 
     s.acc[0] += acc[0];
     s.acc[1] += acc[1];
     if t.renorm {
-        add4(
-            &mut s.b,
-            [
-                m * (p.vx * p.gx),
-                m * (p.vx * p.gy),
-                m * (p.vy * p.gx),
-                m * (p.vy * p.gy),
-            ],
-        );
+        add_outer(&mut s.b, m, [p.vx, p.vy], [p.gx, p.gy]);
     }
     if !t.renorm || t.diffusion {
         let mut drho = if t.renorm { f64x4::ZERO } else { m * p.div };
@@ -248,27 +246,10 @@ fn add_side_i<const TERMS: u8>(s: &mut LaneSums, p: &PairLanes, own_inv_rho: V, 
         s.drho += drho;
     }
     if t.moments {
-        let fv = -vol * p.f;
-        add4(
-            &mut s.m,
-            [
-                fv * (p.rx * p.rx),
-                fv * (p.rx * p.ry),
-                fv * (p.ry * p.rx),
-                fv * (p.ry * p.ry),
-            ],
-        );
+        add_outer(&mut s.m, -vol * p.f, [p.rx, p.ry], [p.rx, p.ry]);
     }
     if t.gradient {
-        add4(
-            &mut s.a,
-            [
-                vol * (-p.vvx * p.gx),
-                vol * (-p.vvx * p.gy),
-                vol * (-p.vvy * p.gx),
-                vol * (-p.vvy * p.gy),
-            ],
-        );
+        add_outer(&mut s.a, vol, [-p.vvx, -p.vvy], [p.gx, p.gy]);
     }
     if t.keps {
         s.dk += m * p.dk;
