@@ -498,6 +498,13 @@ fn add_side<const TERMS: u8>(
     }
 }
 
+thread_local! {
+    /// Each thread's [`lanes::Geometry`] of the lane groups of the particle
+    /// it gathers (the lists' stride bounds it; reused, so no allocation
+    /// per particle).
+    static GEOMETRY: std::cell::RefCell<Vec<lanes::Geometry>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
 fn run<const TERMS: u8, const LANES: bool>(input: &PassInput, terms: &RateTerms, out: PassOutput) -> RateMaxima {
     let keps = TermSet::of(TERMS).keps;
     let k = input.kernel;
@@ -528,10 +535,19 @@ fn run<const TERMS: u8, const LANES: bool>(input: &PassInput, terms: &RateTerms,
             let rest = groups.remainder();
             if groups.len() > 0 {
                 let mut lane_sums = lanes::LaneSums::default();
-                for group in groups {
-                    let js: [usize; lanes::LANES] = std::array::from_fn(|l| group[l] as usize);
-                    lanes::pair_lanes::<TERMS>(di, js.map(|j| &data[j]), kei, js.map(ke), terms, k, &mut lane_sums);
-                }
+                let js = |group: &[u32]| -> [usize; lanes::LANES] { std::array::from_fn(|l| group[l] as usize) };
+                GEOMETRY.with_borrow_mut(|geo| {
+                    geo.clear();
+                    geo.extend(
+                        groups
+                            .clone()
+                            .map(|g| lanes::geometry::<TERMS>(di, &js(g).map(|j| &data[j]), k)),
+                    );
+                    for (group, g) in groups.zip(geo.iter()) {
+                        let js = js(group);
+                        lanes::pair_lanes::<TERMS>(di, js.map(|j| &data[j]), g, kei, js.map(ke), terms, &mut lane_sums);
+                    }
+                });
                 lane_sums.add_to::<TERMS>(&mut si);
             }
             let mut unused = PairSums::default();

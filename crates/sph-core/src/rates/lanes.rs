@@ -19,6 +19,14 @@
 //! carries W or F): a mask instead of the scalar loop's branch, so that
 //! the four lanes stay in step.
 //!
+//! A particle's lane groups go in two sweeps: first the [`Geometry`] of
+//! every group (the neighbours' positions and densities, the square root
+//! of the kernel and the one division), then the terms. In one sweep each
+//! group's chain of load, square root and division stood in front of its
+//! own terms, longer than the out-of-order window reaches: the two sweeps
+//! gave T1 x1.08 and the dam break x1.12 on one thread, with the same
+//! arithmetic (the frames are the same to the bit).
+//!
 //! (A first version with `[f64; 4]` arrays and closures, left to the
 //! compiler's vectoriser, came out in two-lane and scalar instructions with
 //! the lane arrays spilled to the stack, 15-40 % slower than the scalar
@@ -116,38 +124,87 @@ struct PairLanes {
     dd: V,
 }
 
-/// Four pairs (i, j_l) of real particles: their terms are added to i's
-/// lane sums `si` (the j_l take the pairs from their own lists).
+/// Where four pairs (i, j_l) stand, and what of them needs a long chain of
+/// latency: the separation x_i - x_j, its square, the kernel value and
+/// gradient factor (a square root), the neighbours' density and the pair
+/// denominators' reciprocals (one division). The gather computes these for
+/// all of a particle's lane groups first and the terms after
+/// ([`pair_lanes`]), so that each group's chain of neighbour load, square
+/// root and division no longer stalls its own terms.
+#[derive(Clone, Copy)]
+pub struct Geometry {
+    rx: V,
+    ry: V,
+    r_sq: V,
+    w: V,
+    f: V,
+    rho_j: V,
+    /// 1 / (r^2 + 0.01 h^2) (artificial viscosity, density diffusion).
+    inv_a: V,
+    /// 1 / (r^2 + eta^2 h^2) (viscous terms).
+    inv_v: V,
+    /// 1 / (rho_i + rho_j).
+    inv_rho_sum: V,
+}
+
+/// The [`Geometry`] of the pairs (i, j_l); a reciprocal the terms do not
+/// use is left at 1.
 #[inline(always)]
-pub fn pair_lanes<const TERMS: u8>(
-    di: &PairData,
-    dj: [&PairData; LANES],
-    kei: &KEpsData,
-    kej: [&KEpsData; LANES],
-    terms: &RateTerms,
-    k: &WendlandC2,
-    si: &mut LaneSums,
-) {
+pub fn geometry<const TERMS: u8>(di: &PairData, dj: &[&PairData; LANES], k: &WendlandC2) -> Geometry {
     let t = TermSet::of(TERMS);
     let one = f64x4::ONE;
     let h_sq = k.h() * k.h();
-    let rx = di.pos.x - gather(&dj, |d| d.pos.x);
-    let ry = di.pos.y - gather(&dj, |d| d.pos.y);
+    let rx = di.pos.x - gather(dj, |d| d.pos.x);
+    let ry = di.pos.y - gather(dj, |d| d.pos.y);
     let r_sq = rx * rx + ry * ry;
     let (w, f) = k.values_and_gradient_factors(r_sq);
+    let rho_j = gather(dj, |d| d.rho);
+    let den_a = if t.av || t.diffusion { r_sq + 0.01 * h_sq } else { one };
+    let den_v = if t.viscous { r_sq + VISCOUS_ETA_SQ * h_sq } else { one };
+    let den_rho = if t.av || t.keps { di.rho + rho_j } else { one };
+    let inv = one / (den_a * den_v * den_rho);
+    Geometry {
+        rx,
+        ry,
+        r_sq,
+        w,
+        f,
+        rho_j,
+        inv_a: inv * den_v * den_rho,
+        inv_v: inv * den_a * den_rho,
+        inv_rho_sum: inv * den_a * den_v,
+    }
+}
+
+/// Four pairs (i, j_l) of real particles, at `geo`: their terms are added
+/// to i's lane sums `si` (the j_l take the pairs from their own lists).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub fn pair_lanes<const TERMS: u8>(
+    di: &PairData,
+    dj: [&PairData; LANES],
+    geo: &Geometry,
+    kei: &KEpsData,
+    kej: [&KEpsData; LANES],
+    terms: &RateTerms,
+    si: &mut LaneSums,
+) {
+    let t = TermSet::of(TERMS);
+    let Geometry {
+        rx,
+        ry,
+        r_sq,
+        w,
+        f,
+        rho_j,
+        inv_a,
+        inv_v,
+        inv_rho_sum,
+    } = *geo;
     let gx = rx * f;
     let gy = ry * f;
     let vx = di.vel.x - gather(&dj, |d| d.vel.x);
     let vy = di.vel.y - gather(&dj, |d| d.vel.y);
-    let rho_j = gather(&dj, |d| d.rho);
-    let rho_sum = di.rho + rho_j;
-    let den_a = if t.av || t.diffusion { r_sq + 0.01 * h_sq } else { one };
-    let den_v = if t.viscous { r_sq + VISCOUS_ETA_SQ * h_sq } else { one };
-    let den_rho = if t.av || t.keps { rho_sum } else { one };
-    let inv = one / (den_a * den_v * den_rho);
-    let inv_a = inv * den_v * den_rho;
-    let inv_v = inv * den_a * den_rho;
-    let inv_rho_sum = inv * den_a * den_v;
     let mut c = di.p_over_rho2 + gather(&dj, |d| d.p_over_rho2);
     if t.av {
         c += -2.0 * terms.alpha_c0_h * (vx * rx + vy * ry).min(f64x4::ZERO) * (inv_a * inv_rho_sum);
