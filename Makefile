@@ -6,8 +6,8 @@ VALIDATION_CASES := $(wildcard cases/validation/*.toml)
 # The paper study: every case of cases/ that reproduces a test of the paper,
 # the longest first: T1-dx005 (four times the particles, twice the steps) is
 # as long as the other nine together, so with `make -j2` it runs on one core
-# while the others follow each other on the second (listed last, it ran alone
-# at the end and the study took half as long again).
+# while the others follow each other on the second (listed last, it would run
+# alone after them: an estimated 4.2 h of wall instead of 3 at session 22's rates).
 PAPER_CASES := T1-dx005 T1 T2 T3 T4 T5 T6 T7 T1b T1-dx015
 RUNS ?= runs
 PAPER ?= reports/paper
