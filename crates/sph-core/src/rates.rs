@@ -5,8 +5,9 @@
 //!
 //! **Every particle gathers.** Each particle evaluates the pairs of its
 //! full neighbour list and writes only its own sums: its real neighbours
-//! four at a time through the vector lanes of [`lanes`], the rest of its
-//! list and its images through the scalar [`pair`]. A pair of real
+//! four at a time through the vector lanes of [`lanes`] (two sweeps over
+//! the lane groups: where each pair stands, then its terms), the rest of
+//! its list and its images through the scalar [`pair`]. A pair of real
 //! particles is so evaluated twice, once from each side, but nothing is
 //! scattered, and the sums get their terms in an order fixed by the
 //! particle order alone, whatever the number of threads.
