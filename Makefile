@@ -4,11 +4,12 @@ RELEASE := target/release
 VALIDATION_CASES := $(wildcard cases/validation/*.toml)
 
 # The paper study: every case of cases/ that reproduces a test of the paper,
-# the longest first: T1-dx005 (four times the particles, twice the steps) is
-# as long as the other nine together, so with `make -j2` it runs on one core
-# while the others follow each other on the second (listed last, it would run
-# alone after them: an estimated 4.2 h of wall instead of 3 at session 22's rates).
-PAPER_CASES := T1-dx005 T1 T2 T3 T4 T5 T6 T7 T1b T1-dx015
+# the longest first, by the wall times of the session 22-23 study (BENCHMARKS.md):
+# T1-dx005 (four times the particles, twice the steps, 10 241 s) is nearly as
+# long as the other nine together (11 873 s), so with `make -j2` it runs on one
+# core while the others follow each other on the second, and the shortest last
+# leaves the least of one core idle at the end.
+PAPER_CASES := T1-dx005 T1b T5 T3 T2 T4 T7 T6 T1 T1-dx015
 RUNS ?= runs
 PAPER ?= reports/paper
 # Extra `--set` overrides for every paper run, and the spin-up left out of the analysis [s]:

@@ -175,6 +175,12 @@ impl ImageSet {
         self.maps.push(map);
     }
 
+    /// Add the images of `other` after this set's.
+    pub fn append(&mut self, mut other: ImageSet) {
+        self.sources.append(&mut other.sources);
+        self.maps.append(&mut other.maps);
+    }
+
     /// Copy position, velocity, pressure, density and mass from the sources
     /// into the image slots of `particles` (which must already exist).
     pub fn update(&self, particles: &mut Particles, eos: &LinearEos, gravity: Vec2) {

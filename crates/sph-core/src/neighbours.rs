@@ -44,11 +44,32 @@ impl CellGrid {
         self.cell
     }
 
+    /// Lower corner of cell 0 [m].
+    pub fn origin(&self) -> Vec2 {
+        self.origin
+    }
+
     /// Build the grid over `pos`. Returns the number of cells, or `None` if
     /// the bounding box is too large for [`MAX_CELLS`] or not finite.
     pub fn build(&mut self, pos: &[Vec2], cell: Real) -> Option<usize> {
+        self.build_aligned(pos, cell, None)
+    }
+
+    /// [`Self::build`] with the cell boundaries on the lattice of a grid
+    /// whose origin was `anchor` (same cell side), so that particles sorted
+    /// by that grid's cells are sorted by this one's too, as long as the
+    /// two number cells the same way (then [`NeighbourList::build`] need
+    /// not sort them). `None`: the box's own origin.
+    pub fn build_aligned(&mut self, pos: &[Vec2], cell: Real, anchor: Option<Vec2>) -> Option<usize> {
         let (lo, hi) = bounding_box(pos)?;
-        self.origin = lo - Vec2::new(cell, cell) * 0.5;
+        let own = lo - Vec2::new(cell, cell) * 0.5;
+        self.origin = match anchor {
+            Some(a) if a.iter().all(|v| v.is_finite()) => {
+                let back = |o: Real, a: Real| a + ((o - a) / cell).floor() * cell;
+                Vec2::new(back(own.x, a.x), back(own.y, a.y))
+            }
+            _ => own,
+        };
         self.cell = cell;
         let span = hi - self.origin;
         let nx = (span.x / cell).floor() as usize + 2;
@@ -259,25 +280,37 @@ impl NeighbourList {
                 .enumerate()
                 .map(|(i, ((slots, count), (lower, listed_end)))| {
                     let xi = pos[i];
-                    let mut c = 0usize;
-                    let mut over = 0usize;
+                    // Listed particles from the front of the slots, the
+                    // others (images, a few) from the back.
+                    let (mut ahead, mut others, mut over) = (0usize, 0usize, 0usize);
                     grid.for_each_near(xi, |j| {
                         let d = xi - pos[j as usize];
                         if j as usize != i && d.norm_squared() < r_sq && keep(i, j as usize) {
-                            if c < stride {
-                                slots[c] = j;
-                                c += 1;
-                            } else {
+                            if ahead + others == stride {
                                 over += 1;
+                            } else if (j as usize) < n {
+                                slots[ahead] = j;
+                                ahead += 1;
+                            } else {
+                                others += 1;
+                                slots[stride - others] = j;
                             }
                         }
                     });
+                    let c = ahead + others;
+                    slots.copy_within(stride - others..stride, ahead);
                     *count = c as u32;
+                    // The grid visits cells line by line and, with the
+                    // particles sorted by a grid on the same lattice,
+                    // meets the listed ones in ascending order: then only
+                    // the images need sorting.
                     let listed = &mut slots[..c];
-                    listed.sort_unstable();
-                    let below = listed.partition_point(|&j| (j as usize) < i);
+                    if !listed[..ahead].is_sorted() {
+                        listed[..ahead].sort_unstable();
+                    }
+                    listed[ahead..].sort_unstable();
+                    let below = listed[..ahead].partition_point(|&j| (j as usize) < i);
                     *lower = below as u32;
-                    let ahead = listed.partition_point(|&j| (j as usize) < n);
                     *listed_end = ahead as u32;
                     let reach = if ahead > below {
                         listed[ahead - 1] as usize - i
@@ -332,6 +365,41 @@ mod tests {
             let reached = (0..n).any(|i| nl.upper_split(i).0.iter().any(|&j| j as usize == i + nl.reach()));
             prop_assert!(nl.reach() == 0 || reached);
         }
+    }
+
+    /// Particles sorted by one grid stay sorted by a grid built on its
+    /// lattice over a larger set (images below the bed and beside the
+    /// walls), so the lists' search meets them in ascending order.
+    #[test]
+    fn an_aligned_grid_keeps_the_sorted_order() {
+        let mut seed = 7u64;
+        let mut rnd = move || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as Real / (1u64 << 53) as Real
+        };
+        let cell = 0.033;
+        let reals: Vec<Vec2> = (0..2000)
+            .map(|_| Vec2::new(0.05 + 1.9 * rnd(), 0.01 + 0.3 * rnd()))
+            .collect();
+        let mut grid = CellGrid::default();
+        grid.build(&reals, cell).unwrap();
+        let mut pos: Vec<Vec2> = grid.entries().iter().map(|&i| reals[i as usize]).collect();
+        let n = pos.len();
+        pos.extend((0..300).map(|_| Vec2::new(2.0 * rnd() - 0.04, -0.03 * rnd())));
+        let anchor = grid.origin();
+        grid.build_aligned(&pos, cell, Some(anchor)).unwrap();
+        let shift = (anchor - grid.origin()) / cell;
+        assert!(
+            shift.iter().all(|s| (s - s.round()).abs() < 1e-9 && *s >= 0.0),
+            "shift {shift:?} cells"
+        );
+        assert!(grid.keys()[..n].is_sorted(), "the real particles are out of order");
+        let mut unaligned = CellGrid::default();
+        unaligned.build(&pos, cell).unwrap();
+        assert!(
+            !unaligned.keys()[..n].is_sorted(),
+            "the test does not need the alignment"
+        );
     }
 
     #[test]

@@ -62,8 +62,9 @@ pub struct PairData {
     pub pos: Vec2,
     /// Velocity [m/s].
     pub vel: Vec2,
-    /// Velocity for the viscous term and the velocity gradient [m/s]
-    /// (no-slip ghosts: -v).
+    /// Velocity for the viscous term and the velocity gradient [m/s]: a
+    /// real particle's own velocity ([`pack`] sees to it, and the lanes
+    /// rely on it), an image's that of its wall (no-slip ghosts: -v).
     pub vel_visc: Vec2,
     /// Mass [kg/m].
     pub mass: Real,
@@ -71,15 +72,23 @@ pub struct PairData {
     pub vol: Real,
     /// p / rho^2 [Pa m^6/kg^2].
     pub p_over_rho2: Real,
+    /// Dynamic viscosity rho (nu + nu_T) [Pa s].
+    pub mu: Real,
     /// Density [kg/m^3].
     pub rho: Real,
     /// 1 / rho [m^3/kg].
     pub inv_rho: Real,
-    /// Dynamic viscosity rho (nu + nu_T) [Pa s].
-    pub mu: Real,
     /// Particle id (an image carries its source's id).
     pub id: u32,
 }
+
+// The lanes load two neighbouring fields of a record at once
+// (`lanes::Pair`): those pairs must stay side by side.
+const _: () = {
+    use std::mem::offset_of;
+    assert!(offset_of!(PairData, vol) == offset_of!(PairData, mass) + 8);
+    assert!(offset_of!(PairData, mu) == offset_of!(PairData, p_over_rho2) + 8);
+};
 
 /// Fill `out` with the packed record of every particle (images included);
 /// `viscosity` is the laminar kinematic viscosity, to which nu_T is added.
@@ -91,13 +100,13 @@ pub fn pack(particles: &Particles, viscosity: Real, out: &mut Vec<PairData>) {
         *d = PairData {
             pos: p.pos[j],
             vel: p.vel[j],
-            vel_visc: p.vel_visc[j],
+            vel_visc: if j < p.n_real { p.vel[j] } else { p.vel_visc[j] },
             mass: p.mass[j],
             vol: p.mass[j] / rho,
             p_over_rho2: p.p[j] / (rho * rho),
+            mu: rho * (viscosity + p.nu_t[j]),
             rho,
             inv_rho: 1.0 / rho,
-            mu: rho * (viscosity + p.nu_t[j]),
             id: p.id[j],
         };
     });
@@ -880,6 +889,22 @@ mod tests {
             out.push(o.k_eps.iter().map(|k| k.eps_average).collect());
             out
         }
+    }
+
+    /// A real particle's record carries its own velocity as the viscous
+    /// velocity (the lanes read only the velocity), whatever stands in
+    /// `Particles::vel_visc`; an image keeps its wall's.
+    #[test]
+    fn the_record_of_a_real_particle_has_its_velocity_as_the_viscous_one() {
+        let (mut p, _, _) = strip();
+        let n = p.n_real;
+        p.vel_visc[3] = Vec2::new(7.0, -7.0);
+        let mut data = Vec::new();
+        pack(&p, 1e-3, &mut data);
+        assert_eq!(data[3].vel_visc, p.vel[3]);
+        assert!((0..n).all(|i| data[i].vel_visc == data[i].vel));
+        assert!(p.len() > n);
+        assert!((n..p.len()).all(|m| data[m].vel_visc == p.vel_visc[m] && data[m].vel_visc != data[m].vel));
     }
 
     /// The gather pass with the lanes (four real neighbours at a time)

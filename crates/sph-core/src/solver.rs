@@ -925,14 +925,28 @@ impl Simulation {
         self.near_wall.clear();
         if !self.walls.is_empty() {
             let id = identity_map();
-            for i in 0..n {
-                let x = self.particles.pos[i];
-                self.walls.add_ghosts(i as u32, &id, x, radius, &mut self.images);
-                // Every particle within reach of a wall is watched, also one
-                // near a convex edge whose mirror images all fell to the other face.
-                if self.walls.signed_distance(x).is_some_and(|d| d < radius) {
-                    self.near_wall.push(i as u32);
-                }
+            let (walls, pos) = (&self.walls, &self.particles.pos[..n]);
+            // In parallel pieces, joined in particle order: the same images
+            // in the same order whatever the number of threads.
+            let pieces: Vec<(ImageSet, Vec<u32>)> = (0..n)
+                .into_par_iter()
+                .with_min_len(512)
+                .fold(
+                    || (ImageSet::default(), Vec::new()),
+                    |(mut ghosts, mut near), i| {
+                        walls.add_ghosts(i as u32, &id, pos[i], radius, &mut ghosts);
+                        // Every particle within reach of a wall is watched, also one
+                        // near a convex edge whose mirror images all fell to the other face.
+                        if walls.signed_distance(pos[i]).is_some_and(|d| d < radius) {
+                            near.push(i as u32);
+                        }
+                        (ghosts, near)
+                    },
+                )
+                .collect();
+            for (ghosts, near) in pieces {
+                self.images.append(ghosts);
+                self.near_wall.extend(near);
             }
             let n_periodic = self.images.len();
             for k in 0..n_periodic {
@@ -945,7 +959,14 @@ impl Simulation {
         self.images
             .update(&mut self.particles, &self.scene.eos, self.scene.gravity);
 
-        if self.grid.build(&self.particles.pos, self.list_radius).is_none() {
+        // On the lattice of the sorting grid, so that the lists come out
+        // sorted (`CellGrid::build_aligned`).
+        let anchor = Some(self.grid.origin());
+        if self
+            .grid
+            .build_aligned(&self.particles.pos, self.list_radius, anchor)
+            .is_none()
+        {
             return Err(escaped(self));
         }
         let hint = (std::f64::consts::PI * (self.list_radius / self.scene.spacing).powi(2) * 1.6) as usize;

@@ -27,6 +27,11 @@
 //! gave T1 x1.08 and the dam break x1.12 on one thread, with the same
 //! arithmetic (the frames are the same to the bit).
 //!
+//! The loop is bound by its loads more than by its arithmetic (session 23,
+//! from the machine code: about 90 loads a group against as many vector
+//! operations), so fields read together sit side by side in the record and
+//! come in as one 16-byte load per neighbour ([`gather_pair`]).
+//!
 //! (A first version with `[f64; 4]` arrays and closures, left to the
 //! compiler's vectoriser, came out in two-lane and scalar instructions with
 //! the lane arrays spilled to the stack, 15-40 % slower than the scalar
@@ -48,6 +53,110 @@ type V = f64x4;
 #[inline(always)]
 fn gather<T>(d: &[&T; LANES], field: impl Fn(&T) -> Real) -> V {
     f64x4::new([field(d[0]), field(d[1]), field(d[2]), field(d[3])])
+}
+
+/// Two fields that sit side by side in a [`PairData`] record (the record
+/// asserts the order at compile time).
+#[derive(Clone, Copy)]
+enum Pair {
+    Pos,
+    Vel,
+    MassVol,
+    PressureMu,
+}
+
+impl Pair {
+    /// The pair's two values in one record.
+    #[inline(always)]
+    fn of(self, d: &PairData) -> [Real; 2] {
+        match self {
+            Pair::Pos => [d.pos.x, d.pos.y],
+            Pair::Vel => [d.vel.x, d.vel.y],
+            Pair::MassVol => [d.mass, d.vol],
+            Pair::PressureMu => [d.p_over_rho2, d.mu],
+        }
+    }
+
+    /// Byte offset of the pair's first field in the record.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
+    #[inline(always)]
+    const fn offset(self) -> usize {
+        use std::mem::offset_of;
+        match self {
+            Pair::Pos => offset_of!(PairData, pos),
+            Pair::Vel => offset_of!(PairData, vel),
+            Pair::MassVol => offset_of!(PairData, mass),
+            Pair::PressureMu => offset_of!(PairData, p_over_rho2),
+        }
+    }
+}
+
+// A `Vec2` is its two components, x then y, 16 bytes.
+const _: () = assert!(std::mem::size_of::<Vec2>() == 16);
+
+/// Two adjacent fields of the four neighbours' records, as two lane
+/// vectors: one 16-byte load per record and three shuffles for both
+/// fields, where two [`gather`]s take eight scalar loads and six. The
+/// lane loop is bound by its loads (about 90 a group before this), so
+/// this is where a gathered field costs least.
+#[inline(always)]
+fn gather_pair(d: &[&PairData; LANES], pair: Pair) -> (V, V) {
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
+    {
+        use std::arch::x86_64::{
+            __m128d, __m256d, _mm256_castpd128_pd256, _mm256_insertf128_pd, _mm256_unpackhi_pd, _mm256_unpacklo_pd,
+            _mm_loadu_pd,
+        };
+        let load = |r: &PairData| -> __m128d {
+            // SAFETY: the pointer comes from a reference to the whole
+            // record, and the 16 bytes read lie inside it: `offset` is that
+            // of a `Vec2` or of the first of two adjacent `Real` fields
+            // (asserted beside `PairData`). `_mm_loadu_pd` takes any
+            // alignment, and AVX is on at compile time (the cfg above).
+            unsafe { _mm_loadu_pd((r as *const PairData).cast::<u8>().add(pair.offset()).cast::<Real>()) }
+        };
+        let to_lanes = |v: __m256d| -> V {
+            // SAFETY: both are four f64 in 32 bytes; `wide::f64x4` is a
+            // `repr(C)` wrapper of the AVX register type.
+            unsafe { std::mem::transmute::<__m256d, V>(v) }
+        };
+        // SAFETY: AVX is on at compile time (the cfg above).
+        let (even, odd) = unsafe {
+            (
+                _mm256_insertf128_pd::<1>(_mm256_castpd128_pd256(load(d[0])), load(d[2])),
+                _mm256_insertf128_pd::<1>(_mm256_castpd128_pd256(load(d[1])), load(d[3])),
+            )
+        };
+        // (a0 b0 a2 b2) and (a1 b1 a3 b3) -> (a0 a1 a2 a3) and (b0 b1 b2 b3).
+        // SAFETY: as above.
+        let (a, b) = unsafe {
+            (
+                to_lanes(_mm256_unpacklo_pd(even, odd)),
+                to_lanes(_mm256_unpackhi_pd(even, odd)),
+            )
+        };
+        debug_assert!(
+            {
+                let (sa, sb) = gather_pair_by_field(d, pair);
+                let bits = |v: V| v.to_array().map(Real::to_bits);
+                bits(a) == bits(sa) && bits(b) == bits(sb)
+            },
+            "the 16-byte loads read other fields than the pair's"
+        );
+        (a, b)
+    }
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "avx")))]
+    gather_pair_by_field(d, pair)
+}
+
+/// [`gather_pair`] field by field: the portable form, and its check.
+#[inline(always)]
+fn gather_pair_by_field(d: &[&PairData; LANES], pair: Pair) -> (V, V) {
+    let v = d.map(|r| pair.of(r));
+    (
+        f64x4::new([v[0][0], v[1][0], v[2][0], v[3][0]]),
+        f64x4::new([v[0][1], v[1][1], v[2][1], v[3][1]]),
+    )
 }
 
 /// What a group of pairs adds to one side, lane by lane; a 2 x 2 matrix is
@@ -85,7 +194,8 @@ impl LaneSums {
             s.drho += lane(self.drho);
         }
         if t.moments {
-            s.m += mat(&self.m);
+            // M is symmetric: its 10 entry is the 01 one (`add_side_i`).
+            s.m += Mat2::new(lane(self.m[0]), lane(self.m[1]), lane(self.m[1]), lane(self.m[3]));
         }
         if t.gradient {
             s.a += mat(&self.a);
@@ -154,8 +264,9 @@ pub fn geometry<const TERMS: u8>(di: &PairData, dj: &[&PairData; LANES], k: &Wen
     let t = TermSet::of(TERMS);
     let one = f64x4::ONE;
     let h_sq = k.h() * k.h();
-    let rx = di.pos.x - gather(dj, |d| d.pos.x);
-    let ry = di.pos.y - gather(dj, |d| d.pos.y);
+    let (xj, yj) = gather_pair(dj, Pair::Pos);
+    let rx = di.pos.x - xj;
+    let ry = di.pos.y - yj;
     let r_sq = rx * rx + ry * ry;
     let (w, f) = k.values_and_gradient_factors(r_sq);
     let rho_j = gather(dj, |d| d.rho);
@@ -203,23 +314,25 @@ pub fn pair_lanes<const TERMS: u8>(
     } = *geo;
     let gx = rx * f;
     let gy = ry * f;
-    let vx = di.vel.x - gather(&dj, |d| d.vel.x);
-    let vy = di.vel.y - gather(&dj, |d| d.vel.y);
-    let mut c = di.p_over_rho2 + gather(&dj, |d| d.p_over_rho2);
+    let (vxj, vyj) = gather_pair(&dj, Pair::Vel);
+    let (p_over_rho2_j, mu_j) = gather_pair(&dj, Pair::PressureMu);
+    let (m_j, vol_j) = gather_pair(&dj, Pair::MassVol);
+    let vx = di.vel.x - vxj;
+    let vy = di.vel.y - vyj;
+    let mut c = di.p_over_rho2 + p_over_rho2_j;
     if t.av {
         c += -2.0 * terms.alpha_c0_h * (vx * rx + vy * ry).min(f64x4::ZERO) * (inv_a * inv_rho_sum);
     }
     let zero = f64x4::ZERO;
+    // Between real particles the viscous velocity is the velocity (the
+    // note of `PairData::vel_visc`).
     let (vvx, vvy) = if t.viscous || t.gradient {
-        (
-            di.vel_visc.x - gather(&dj, |d| d.vel_visc.x),
-            di.vel_visc.y - gather(&dj, |d| d.vel_visc.y),
-        )
+        (vx, vy)
     } else {
         (zero, zero)
     };
     let mu = if t.viscous {
-        (di.mu + gather(&dj, |d| d.mu)) * f * r_sq * inv_v
+        (di.mu + mu_j) * f * r_sq * inv_v
     } else {
         zero
     };
@@ -262,9 +375,9 @@ pub fn pair_lanes<const TERMS: u8>(
         si,
         &pairs,
         f64x4::splat(di.inv_rho),
-        gather(&dj, |d| d.mass),
-        gather(&dj, |d| d.vol),
-        [gather(&dj, |d| d.vel.x), gather(&dj, |d| d.vel.y)],
+        m_j,
+        vol_j,
+        [vxj, vyj],
         if t.keps { gather(&kej, |e| e.eps) } else { zero },
     );
 }
@@ -303,7 +416,12 @@ fn add_side_i<const TERMS: u8>(s: &mut LaneSums, p: &PairLanes, own_inv_rho: V, 
         s.drho += drho;
     }
     if t.moments {
-        add_outer(&mut s.m, -vol * p.f, [p.rx, p.ry], [p.rx, p.ry]);
+        // -V F r r^T is symmetric, and its two off-diagonal products are
+        // the same bits (x y = y x): one sum for both (`m[2]` stays 0).
+        let k = -vol * p.f;
+        s.m[0] += k * (p.rx * p.rx);
+        s.m[1] += k * (p.rx * p.ry);
+        s.m[3] += k * (p.ry * p.ry);
     }
     if t.gradient {
         add_outer(&mut s.a, vol, [-p.vvx, -p.vvy], [p.gx, p.gy]);
