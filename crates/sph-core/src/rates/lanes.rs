@@ -160,13 +160,14 @@ fn gather_pair_by_field(d: &[&PairData; LANES], pair: Pair) -> (V, V) {
 }
 
 /// What a group of pairs adds to one side, lane by lane; a 2 x 2 matrix is
-/// four lane vectors in the order 00, 01, 10, 11.
+/// four lane vectors in the order 00, 01, 10, 11, the symmetric moment
+/// matrix three (00, 01, 11).
 #[derive(Debug, Clone, Copy, Default)]
 pub struct LaneSums {
     acc: [V; 2],
     drho: V,
     b: [V; 4],
-    m: [V; 4],
+    m: [V; 3],
     a: [V; 4],
     weighted: [V; 2],
     weight: V,
@@ -194,8 +195,8 @@ impl LaneSums {
             s.drho += lane(self.drho);
         }
         if t.moments {
-            // M is symmetric: its 10 entry is the 01 one (`add_side_i`).
-            s.m += Mat2::new(lane(self.m[0]), lane(self.m[1]), lane(self.m[1]), lane(self.m[3]));
+            let [m00, m01, m11] = self.m.map(lane);
+            s.m += Mat2::new(m00, m01, m01, m11);
         }
         if t.gradient {
             s.a += mat(&self.a);
@@ -225,8 +226,6 @@ struct PairLanes {
     vx: V,
     vy: V,
     c: V,
-    vvx: V,
-    vvy: V,
     mu: V,
     dk: V,
     de: V,
@@ -324,13 +323,6 @@ pub fn pair_lanes<const TERMS: u8>(
         c += -2.0 * terms.alpha_c0_h * (vx * rx + vy * ry).min(f64x4::ZERO) * (inv_a * inv_rho_sum);
     }
     let zero = f64x4::ZERO;
-    // Between real particles the viscous velocity is the velocity (the
-    // note of `PairData::vel_visc`).
-    let (vvx, vvy) = if t.viscous || t.gradient {
-        (vx, vy)
-    } else {
-        (zero, zero)
-    };
     let mu = if t.viscous {
         (di.mu + mu_j) * f * r_sq * inv_v
     } else {
@@ -363,8 +355,6 @@ pub fn pair_lanes<const TERMS: u8>(
         vx,
         vy,
         c,
-        vvx,
-        vvy,
         mu,
         dk,
         de,
@@ -400,8 +390,10 @@ fn add_side_i<const TERMS: u8>(s: &mut LaneSums, p: &PairLanes, own_inv_rho: V, 
     let mut acc = [-(mc * p.gx), -(mc * p.gy)];
     if t.viscous {
         let visc = vol * p.mu * own_inv_rho;
-        acc[0] += visc * p.vvx;
-        acc[1] += visc * p.vvy;
+        // Between real particles the viscous velocity is the velocity
+        // (the note of `PairData::vel_visc`).
+        acc[0] += visc * p.vx;
+        acc[1] += visc * p.vy;
     }
     s.acc[0] += acc[0];
     s.acc[1] += acc[1];
@@ -417,14 +409,14 @@ fn add_side_i<const TERMS: u8>(s: &mut LaneSums, p: &PairLanes, own_inv_rho: V, 
     }
     if t.moments {
         // -V F r r^T is symmetric, and its two off-diagonal products are
-        // the same bits (x y = y x): one sum for both (`m[2]` stays 0).
+        // the same bits (x y = y x): one sum for both.
         let k = -vol * p.f;
         s.m[0] += k * (p.rx * p.rx);
         s.m[1] += k * (p.rx * p.ry);
-        s.m[3] += k * (p.ry * p.ry);
+        s.m[2] += k * (p.ry * p.ry);
     }
     if t.gradient {
-        add_outer(&mut s.a, vol, [-p.vvx, -p.vvy], [p.gx, p.gy]);
+        add_outer(&mut s.a, vol, [-p.vx, -p.vy], [p.gx, p.gy]);
     }
     if t.keps {
         s.dk += m * p.dk;
