@@ -66,10 +66,18 @@ impl Segment {
     /// Parameter along the segment and distance to the clamped foot point.
     #[inline]
     fn closest(&self, x: Vec2) -> (Real, Real) {
+        let (t, d_sq) = self.closest_sq(x);
+        (t, d_sq.sqrt())
+    }
+
+    /// [`Self::closest`] with the distance squared (the same bits once
+    /// rooted: nalgebra's norm is the root of the squared norm).
+    #[inline]
+    fn closest_sq(&self, x: Vec2) -> (Real, Real) {
         let t = self.dir.dot(&(x - self.start));
         let tc = t.clamp(0.0, self.len);
         let foot = self.start + self.dir * tc;
-        (t, (x - foot).norm())
+        (t, (x - foot).norm_squared())
     }
 
     /// Whether the parameter `t` along the segment lies beyond one of its
@@ -217,13 +225,17 @@ impl GhostWalls {
     /// keeps the distance to its bed, and a gate no fluid reaches changes
     /// nothing.
     pub fn wall_distance(&self, x: Vec2) -> Option<Real> {
+        // The least square, rooted once: the root is monotonic and
+        // correctly rounded, so this is the least of the rooted distances
+        // to the bit.
         self.segments
             .iter()
             .filter_map(|s| {
-                let (t, d) = s.closest(x);
-                (!s.past_free_end(t)).then_some(d)
+                let (t, d_sq) = s.closest_sq(x);
+                (!s.past_free_end(t)).then_some(d_sq)
             })
             .reduce(Real::min)
+            .map(Real::sqrt)
     }
 
     /// The mixing length [m] of the free shear layer that separates at a
@@ -268,20 +280,35 @@ impl GhostWalls {
     /// corners alike and also on the prolongation of a face. The segment
     /// returned is the one `x` is furthest behind.
     fn nearest_segment(&self, x: Vec2) -> Option<(Real, Real, &Segment)> {
-        let mut best: Option<(Real, &Segment)> = None;
-        for s in &self.segments {
-            let (_, dist) = s.closest(x);
-            if best.is_none_or(|(b, _)| dist < b - 1e-12) {
-                best = Some((dist, s));
+        // Each segment's foot is found once (the first CACHED of them kept
+        // for the second loop, the rest, if any, found again there).
+        const CACHED: usize = 16;
+        let mut cache = [(0.0, 0.0); CACHED];
+        let closest = |k: usize, cache: &[(Real, Real); CACHED]| {
+            if k < CACHED {
+                cache[k]
+            } else {
+                self.segments[k].closest(x)
+            }
+        };
+        let mut best: Option<(Real, usize)> = None;
+        for (k, s) in self.segments.iter().enumerate() {
+            let c = s.closest(x);
+            if k < CACHED {
+                cache[k] = c;
+            }
+            if best.is_none_or(|(b, _)| c.1 < b - 1e-12) {
+                best = Some((c.1, k));
             }
         }
-        let (dist, first) = best?;
+        let (dist, first_k) = best?;
+        let first = &self.segments[first_k];
         let side_of = |s: &Segment| s.normal.dot(&(x - s.start));
         let mut normal_sum = Vec2::zeros();
         let mut ties = 0;
         let mut deepest = first;
-        for s in &self.segments {
-            let (_, d) = s.closest(x);
+        for (k, s) in self.segments.iter().enumerate() {
+            let (_, d) = closest(k, &cache);
             if d <= dist + 1e-12 {
                 ties += 1;
                 normal_sum += s.normal;
@@ -290,15 +317,15 @@ impl GhostWalls {
                 }
             }
         }
+        let (t, _) = closest(first_k, &cache);
         if ties == 1 {
             // Beyond a free end (the lip of a gate, the end of a bed) the
             // wall has no back: a point there is in front of it.
-            if first.past_free_end(first.closest(x).0) {
+            if first.past_free_end(t) {
                 return Some((dist, dist, first));
             }
             return Some((dist, side_of(first), first));
         }
-        let (t, _) = first.closest(x);
         let vertex = first.start + first.dir * t.clamp(0.0, first.len);
         Some((dist, normal_sum.dot(&(x - vertex)), deepest))
     }

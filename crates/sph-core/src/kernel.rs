@@ -2,7 +2,7 @@
 //!
 //! W(q) = 7 / (4 pi h^2) (1 - q/2)^4 (2q + 1), q = r / h, 0 <= q <= 2.
 
-use wide::{f64x4, CmpLt};
+use wide::{f32x8, f64x4, CmpLt};
 
 use crate::math::{Real, Vec2};
 
@@ -94,6 +94,19 @@ impl WendlandC2 {
         let w = self.alpha * a3 * a * (2.0 * q + 1.0);
         let f = -5.0 * self.alpha * a3 * self.inv_h * self.inv_h;
         (inside.blend(w, f64x4::ZERO), inside.blend(f, f64x4::ZERO))
+    }
+
+    /// [`Self::values_and_gradient_factors`] of eight squared distances in
+    /// single precision (the single-precision lanes).
+    #[inline(always)]
+    pub fn values_and_gradient_factors_f32(&self, r_sq: f32x8) -> (f32x8, f32x8) {
+        let q = r_sq.sqrt() * (self.inv_h as f32);
+        let inside = q.cmp_lt(f32x8::splat(2.0));
+        let a = 1.0 - 0.5 * q;
+        let a3 = a * a * a;
+        let w = (self.alpha as f32) * a3 * a * (2.0 * q + 1.0);
+        let f = (-5.0 * self.alpha * self.inv_h * self.inv_h) as f32 * a3;
+        (inside.blend(w, f32x8::ZERO), inside.blend(f, f32x8::ZERO))
     }
 
     /// grad_i W(x_i - x_j) for the separation `rij = x_i - x_j`.

@@ -24,7 +24,8 @@
 //! particle's neighbours per stage gives the accelerations, the density
 //! rate, the XSPH average, the renormalisation matrix and the velocity
 //! gradient the turbulence models read; `rates::lanes` takes four real
-//! neighbours at a time in vector lanes), `timestep`, `solver`, `par`
+//! neighbours at a time in vector lanes, `rates::lanes_f32` eight in
+//! single precision where a scene asks for it), `timestep`, `solver`, `par`
 //! (how finely the parallel loops split);
 //! output: `vorticity`, `point_probes`
 //! (pressure and velocity at fixed points averaged over every step of an
@@ -99,7 +100,7 @@ pub use point_probes::{PointProbe, PointProbes, ProbeReading, ProbeRows, MIN_SUP
 pub use pressure_smoothing::PressureSmoothing;
 pub use rates::RateMaxima;
 pub use renormalise::{correction_from_moment, moment_matrix, MIN_EIGENVALUE};
-pub use scene::Scene;
+pub use scene::{PairPrecision, Scene};
 pub use solver::{PhaseTimes, Simulation, StepStats, GRAZING_DEPTH};
 pub use state::{OpenState, SolverState};
 pub use timestep::TimeStepControl;

@@ -264,13 +264,12 @@ impl NeighbourList {
         }
         loop {
             let stride = self.stride;
-            self.counts.clear();
+            // Every entry below is written for each particle before it is
+            // read (a list's slots beyond its count are never read), so the
+            // last epoch's contents need no clearing.
             self.counts.resize(n, 0);
-            self.lower.clear();
             self.lower.resize(n, 0);
-            self.listed.clear();
             self.listed.resize(n, 0);
-            self.list.clear();
             self.list.resize(n * stride, 0);
             let (overflow, reach) = self
                 .list

@@ -7,7 +7,10 @@
 //! full neighbour list and writes only its own sums: its real neighbours
 //! four at a time through the vector lanes of [`lanes`] (two sweeps over
 //! the lane groups: where each pair stands, then its terms), the rest of
-//! its list and its images through the scalar [`pair`]. A pair of real
+//! its list and its images through the scalar [`pair`]. With
+//! `PairPrecision::Single` the real neighbours go eight at a time through
+//! the single-precision lanes of [`lanes_f32`] instead, the last group
+//! filled up with [`lanes::PADDING`]. A pair of real
 //! particles is so evaluated twice, once from each side, but nothing is
 //! scattered, and the sums get their terms in an order fixed by the
 //! particle order alone, whatever the number of threads.
@@ -40,6 +43,9 @@
 //! therefore serves continuity, momentum and the turbulence models.
 
 mod lanes;
+mod lanes_f32;
+
+pub use lanes_f32::{pack_f32, PairData32};
 
 use rayon::prelude::*;
 
@@ -158,6 +164,12 @@ pub struct PassInput<'a> {
     pub nl: &'a NeighbourList,
     /// Kernel.
     pub kernel: &'a WendlandC2,
+    /// Single-precision records of the particles ([`pack_f32`]): if not
+    /// empty, the real pairs go through the single-precision lanes.
+    pub data32: &'a [PairData32],
+    /// Reference density [kg/m^3] (the single-precision records hold
+    /// rho - rho0).
+    pub rho0: Real,
 }
 
 /// Constant coefficients of the rate terms.
@@ -513,6 +525,50 @@ thread_local! {
     /// it gathers (the lists' stride bounds it; reused, so no allocation
     /// per particle).
     static GEOMETRY: std::cell::RefCell<Vec<lanes::Geometry>> = const { std::cell::RefCell::new(Vec::new()) };
+    /// The same for the single-precision lanes.
+    static GEOMETRY_F32: std::cell::RefCell<Vec<lanes_f32::Geometry>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// Particle i's pairs with its real neighbours `reals` through the
+/// single-precision lanes, eight at a time, the last group filled up with
+/// the padding record (massless and far: it adds nothing), into `si`.
+#[inline(always)]
+fn single_precision_lanes<'a, const TERMS: u8>(
+    i: usize,
+    reals: &[u32],
+    input: &PassInput<'a>,
+    terms: &RateTerms,
+    ke: &impl Fn(usize) -> &'a KEpsData,
+    si: &mut PairSums,
+) {
+    const L: usize = lanes_f32::LANES;
+    let (data, data32, k) = (input.data, input.data32, input.kernel);
+    let (di, kei) = (&data[i], ke(i));
+    let own = lanes_f32::Own::new(di, &data32[i], kei);
+    let mut sums = lanes_f32::LaneSums::default();
+    let groups = reals.chunks_exact(L);
+    let tail = groups.remainder();
+    let js = |group: &[u32]| -> [usize; L] { std::array::from_fn(|l| group[l] as usize) };
+    GEOMETRY_F32.with_borrow_mut(|geo| {
+        geo.clear();
+        geo.extend(groups.clone().map(|g| {
+            let js = js(g);
+            lanes_f32::geometry::<TERMS>(di, &own, &js.map(|j| &data[j]), &js.map(|j| &data32[j]), k, input.rho0)
+        }));
+        for (group, g) in groups.zip(geo.iter()) {
+            let js = js(group);
+            lanes_f32::pair_lanes::<TERMS>(&own, js.map(|j| &data32[j]), g, js.map(ke), terms, &mut sums);
+        }
+    });
+    if !tail.is_empty() {
+        let (none, pad32) = (KEpsData::default(), PairData32::default());
+        let d: [&PairData; L] = std::array::from_fn(|l| tail.get(l).map_or(&lanes::PADDING, |&j| &data[j as usize]));
+        let d32: [&PairData32; L] = std::array::from_fn(|l| tail.get(l).map_or(&pad32, |&j| &data32[j as usize]));
+        let kes: [&KEpsData; L] = std::array::from_fn(|l| tail.get(l).map_or(&none, |&j| ke(j as usize)));
+        let g = lanes_f32::geometry::<TERMS>(di, &own, &d, &d32, k, input.rho0);
+        lanes_f32::pair_lanes::<TERMS>(&own, d32, &g, kes, terms, &mut sums);
+    }
+    sums.add_to::<TERMS>(si);
 }
 
 fn run<const TERMS: u8, const LANES: bool>(input: &PassInput, terms: &RateTerms, out: PassOutput) -> RateMaxima {
@@ -534,7 +590,20 @@ fn run<const TERMS: u8, const LANES: bool>(input: &PassInput, terms: &RateTerms,
             ..PairSums::default()
         }
     };
-    if LANES {
+    if LANES && !input.data32.is_empty() {
+        finish::<TERMS>(data, out, |i| {
+            let mut si = own(i);
+            let (di, kei) = (&data[i], ke(i));
+            let (reals, images) = nl.split(i);
+            single_precision_lanes::<TERMS>(i, reals, input, terms, &ke, &mut si);
+            let mut unused = PairSums::default();
+            for &j in images {
+                let j = j as usize;
+                pair::<TERMS, false>(di, &data[j], kei, ke(j), terms, k, &mut si, &mut unused);
+            }
+            si
+        })
+    } else if LANES {
         // The sums live only while the particle's outputs are written.
         finish::<TERMS>(data, out, |i| {
             let mut si = own(i);
@@ -692,6 +761,7 @@ mod tests {
     use crate::neighbours::CellGrid;
     use crate::particles::ParticleInit;
     use crate::renormalise::correction_matrices;
+    use crate::scene::PairPrecision;
     use crate::velocity_gradient::reference::{velocity_gradients, GradientInput};
 
     /// A disordered patch of fluid in the linear velocity field v = G x.
@@ -747,6 +817,7 @@ mod tests {
     /// One pass with (`LANES`) or without the lanes.
     fn run_pass<const LANES: bool>(
         data: &[PairData],
+        data32: &[PairData32],
         k_eps: &[KEpsData],
         nl: &NeighbourList,
         kernel: &WendlandC2,
@@ -769,6 +840,8 @@ mod tests {
                 k_eps,
                 nl,
                 kernel,
+                data32,
+                rho0: 1000.0,
             },
             terms,
             PassOutput {
@@ -802,7 +875,7 @@ mod tests {
             delta_c0_h: 0.0,
             hydrostatic_density_gradient: Vec2::zeros(),
         };
-        run_pass::<true>(&data, &k_eps_data, nl, kernel, &terms, n)
+        run_pass::<true>(&data, &[], &k_eps_data, nl, kernel, &terms, n)
     }
 
     /// A disordered strip of 40 x 16 particles sorted by cell, with mirror
@@ -914,14 +987,51 @@ mod tests {
     /// them): the two differ only in the order of the additions.
     #[test]
     fn lanes_equal_the_scalar_pair_for_every_term_set() {
+        let worst = lanes_against_the_scalar_pair(PairPrecision::Double, 1e-11);
+        assert!(
+            worst > 0.0,
+            "the lanes gave the reference's bits: the test compares nothing"
+        );
+    }
+
+    /// The single-precision lanes (eight real neighbours at a time) give
+    /// every output of the double-precision reference to single precision,
+    /// for every term set: within 2e-6 of each output's largest value
+    /// (measured 3.1e-7: f32's unit round-off 6e-8 times the cancellation
+    /// of the pair sums on this strip of random velocities and pressures; a
+    /// wrong or missing factor in a term shows as an O(1) error). And not
+    /// to the bits of the double lanes: the single-precision path did run.
+    #[test]
+    fn single_precision_lanes_equal_the_scalar_pair_to_single_precision() {
+        let worst = lanes_against_the_scalar_pair(PairPrecision::Single, 2e-6);
+        assert!(
+            worst > 1e-9,
+            "differences of {worst:e} only: the single-precision lanes did not run"
+        );
+    }
+
+    /// The largest relative difference of any output of the gather with
+    /// the lanes at `precision` from the reference over the 64 term sets,
+    /// each asserted within `tolerance` of the output's largest value.
+    fn lanes_against_the_scalar_pair(precision: PairPrecision, tolerance: Real) -> Real {
         let (p, kernel, nl) = strip();
         let n = p.n_real;
         let mut data = Vec::new();
         pack(&p, 1e-3, &mut data);
+        let mut data32 = Vec::new();
+        if precision == PairPrecision::Single {
+            pack_f32(&data, 1000.0, &mut data32);
+        }
         let mut ke_data = Vec::new();
         pack_k_epsilon(&p, &mut ke_data);
-        let grouped = (0..n).filter(|&i| nl.split(i).0.len() >= 4 * lanes::LANES).count();
-        assert!(grouped > n / 2, "only {grouped} of {n} particles have a lane group");
+        let width = if precision == PairPrecision::Single {
+            lanes_f32::LANES
+        } else {
+            lanes::LANES
+        };
+        let grouped = (0..n).filter(|&i| nl.split(i).0.len() >= 4 * width).count();
+        assert!(grouped > n / 2, "only {grouped} of {n} particles have four lane groups");
+        let mut worst_relative: Real = 0.0;
         for set in 0..64u32 {
             let on = |b: u32| set & (1 << b) != 0;
             let terms = RateTerms {
@@ -935,17 +1045,19 @@ mod tests {
                 delta_c0_h: if on(5) { 0.03 } else { 0.0 },
                 hydrostatic_density_gradient: Vec2::new(0.0, -1000.0 * 9.81 / 400.0),
             };
-            let lane = run_pass::<true>(&data, &ke_data, &nl, &kernel, &terms, n).columns();
-            let scalar = run_pass::<false>(&data, &ke_data, &nl, &kernel, &terms, n).columns();
+            let lane = run_pass::<true>(&data, &data32, &ke_data, &nl, &kernel, &terms, n).columns();
+            let scalar = run_pass::<false>(&data, &[], &ke_data, &nl, &kernel, &terms, n).columns();
             for (field, (a, b)) in lane.iter().zip(&scalar).enumerate() {
                 let scale = b.iter().fold(Real::MIN_POSITIVE, |m, x| m.max(x.abs()));
                 let worst = a.iter().zip(b).map(|(a, b)| (a - b).abs()).fold(0.0, Real::max);
                 assert!(
-                    worst <= 1e-11 * scale,
+                    worst <= tolerance * scale,
                     "term set {set:06b}, output {field}: lanes differ by {worst:e} (scale {scale:e})"
                 );
+                worst_relative = worst_relative.max(worst / scale);
             }
         }
+        worst_relative
     }
 
     /// Both passes (the gather with the lanes, and the reference: each
@@ -1000,6 +1112,8 @@ mod tests {
                                 k_eps: &ke_data,
                                 nl: &nl,
                                 kernel: &kernel,
+                                data32: &[],
+                                rho0: 1000.0,
                             },
                             &terms,
                             PassOutput {

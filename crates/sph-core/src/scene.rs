@@ -16,6 +16,20 @@ use crate::pressure_smoothing::PressureSmoothing;
 use crate::timestep::TimeStepControl;
 use crate::turbulence::Turbulence;
 
+/// The floating-point precision of the pair terms between real
+/// particles, evaluated in vector lanes (`rates`): double (four pairs a
+/// register) or single (eight; the separations found in double and rounded
+/// once, the densities as departures from rho0, each particle's sums
+/// added in double). Pairs with images are always double.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum PairPrecision {
+    /// f64 lanes.
+    #[default]
+    Double,
+    /// f32 lanes.
+    Single,
+}
+
 /// A complete description of one simulation.
 #[derive(Debug, Clone)]
 pub struct Scene {
@@ -74,6 +88,9 @@ pub struct Scene {
     pub density_band: Real,
     /// Neighbour-list skin as a fraction of the support radius.
     pub skin: Real,
+    /// Precision of the pair terms between real particles (the state and
+    /// every sum stay double).
+    pub pair_precision: PairPrecision,
     /// Time-averaged point probes (empty: none, and no cost).
     pub probes: Vec<PointProbe>,
     /// Interval of the probes' rows [s]: a row closes at every multiple of
@@ -110,6 +127,7 @@ impl Scene {
             bounds: (Vec2::new(-1e3, -1e3), Vec2::new(1e3, 1e3)),
             density_band: 0.3,
             skin: 0.1,
+            pair_precision: PairPrecision::Double,
             probes: Vec::new(),
             probe_interval: None,
             particles: Vec::new(),

@@ -35,9 +35,10 @@ use crate::particles::{Kind, Particles, PermuteScratch};
 use crate::point_probes::{PointProbes, ProbeField, ProbeRows};
 use crate::pressure_smoothing::{blend, smoothed_pressure};
 use crate::rates::{
-    compute_rates, pack, pack_k_epsilon, KEpsData, KEpsSums, PairData, PassInput, PassOutput, RateMaxima, RateTerms,
+    compute_rates, pack, pack_f32, pack_k_epsilon, KEpsData, KEpsSums, PairData, PairData32, PassInput, PassOutput,
+    RateMaxima, RateTerms,
 };
-use crate::scene::Scene;
+use crate::scene::{PairPrecision, Scene};
 use crate::state::SolverState;
 use crate::turbulence::Turbulence;
 use crate::velocity_gradient::VelocityGradient;
@@ -160,6 +161,10 @@ pub struct Simulation {
     concentration_gradient: Vec<Vec2>,
     correction: Vec<Mat2>,
     pair_data: Vec<PairData>,
+    /// Single-precision records for the single-precision lanes (empty
+    /// without them).
+    pair_data32: Vec<PairData32>,
+    single_lanes: bool,
     k_eps_data: Vec<KEpsData>,
     k_eps_sums: Vec<KEpsSums>,
     /// Scratch of the pressure smoothing (the smoothed pressures).
@@ -245,6 +250,8 @@ impl Simulation {
             concentration_gradient: Vec::new(),
             correction: Vec::new(),
             pair_data: Vec::new(),
+            pair_data32: Vec::new(),
+            single_lanes: scene.pair_precision == PairPrecision::Single,
             k_eps_data: Vec::new(),
             k_eps_sums: Vec::new(),
             scratch: Vec::new(),
@@ -740,12 +747,17 @@ impl Simulation {
             ..self.terms
         };
         pack(&self.particles, self.scene.viscosity, &mut self.pair_data);
+        if self.single_lanes {
+            pack_f32(&self.pair_data, self.scene.eos.rho0, &mut self.pair_data32);
+        }
         self.k_eps_sums.resize(n, KEpsSums::default());
         let input = PassInput {
             data: &self.pair_data,
             k_eps: &self.k_eps_data,
             nl: &self.nl,
             kernel: &self.kernel,
+            data32: &self.pair_data32,
+            rho0: self.scene.eos.rho0,
         };
         self.maxima = compute_rates(
             &input,

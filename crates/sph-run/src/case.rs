@@ -174,6 +174,8 @@ pub struct NumericsSection {
     pub cfl: f64,
     /// Neighbour-list skin, fraction of 2h.
     pub skin: f64,
+    /// Precision of the real pairs' terms: `double` or `single`.
+    pub pair_precision: PairPrecisionKey,
     /// Pressure smoothing.
     pub pressure_smoothing: SmoothingSection,
     /// Relaxation of the carried density towards the kernel sum inside the fluid.
@@ -195,6 +197,7 @@ impl Default for NumericsSection {
             artificial_viscosity: 0.0,
             cfl: 0.25,
             skin: 0.1,
+            pair_precision: PairPrecisionKey::Double,
             pressure_smoothing: SmoothingSection::default(),
             density_relaxation: RelaxationSection::default(),
             spray_threshold: 0.0,
@@ -291,6 +294,16 @@ impl Default for TurbulenceSection {
             length_scale: 0.5,
         }
     }
+}
+
+/// `numerics.pair_precision`.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum PairPrecisionKey {
+    /// Double-precision pair terms.
+    Double,
+    /// Single-precision pair terms, state and sums double.
+    Single,
 }
 
 /// Which turbulence closure.

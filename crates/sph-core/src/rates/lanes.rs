@@ -47,6 +47,26 @@ use crate::momentum::VISCOUS_ETA_SQ;
 /// Pairs per lane group.
 pub const LANES: usize = 4;
 
+/// Where the padding record stands [m]: beyond every kernel support.
+const FAR: Real = 1.0e3;
+
+/// The record that fills the lanes of a list's last group beyond its end:
+/// far outside every kernel support (W = F = 0) and massless (m = V = 0,
+/// p = mu = 0), so that each of its terms is zero twice over and it adds
+/// nothing to any sum; its density is 1, so that no term divides by zero.
+pub const PADDING: PairData = PairData {
+    pos: Vec2::new(FAR, FAR),
+    vel: Vec2::new(0.0, 0.0),
+    vel_visc: Vec2::new(0.0, 0.0),
+    mass: 0.0,
+    vol: 0.0,
+    p_over_rho2: 0.0,
+    mu: 0.0,
+    rho: 1.0,
+    inv_rho: 1.0,
+    id: u32::MAX,
+};
+
 type V = f64x4;
 
 /// One field of the four neighbours' records.
@@ -58,7 +78,7 @@ fn gather<T>(d: &[&T; LANES], field: impl Fn(&T) -> Real) -> V {
 /// Two fields that sit side by side in a [`PairData`] record (the record
 /// asserts the order at compile time).
 #[derive(Clone, Copy)]
-enum Pair {
+pub(super) enum Pair {
     Pos,
     Vel,
     MassVol,
@@ -100,7 +120,7 @@ const _: () = assert!(std::mem::size_of::<Vec2>() == 16);
 /// lane loop is bound by its loads (about 90 a group before this), so
 /// this is where a gathered field costs least.
 #[inline(always)]
-fn gather_pair(d: &[&PairData; LANES], pair: Pair) -> (V, V) {
+pub(super) fn gather_pair(d: &[&PairData; LANES], pair: Pair) -> (V, V) {
     #[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
     {
         use std::arch::x86_64::{
@@ -159,32 +179,46 @@ fn gather_pair_by_field(d: &[&PairData; LANES], pair: Pair) -> (V, V) {
     )
 }
 
+/// A lane vector whose lanes add up to a double: four f64 lanes here,
+/// eight f32 lanes in [`super::lanes_f32`].
+pub trait LaneSum: Copy + Default {
+    /// The sum of the lanes, in double precision.
+    fn sum(self) -> Real;
+}
+
+impl LaneSum for f64x4 {
+    #[inline(always)]
+    fn sum(self) -> Real {
+        self.reduce_add()
+    }
+}
+
 /// What a group of pairs adds to one side, lane by lane; a 2 x 2 matrix is
 /// four lane vectors in the order 00, 01, 10, 11, the symmetric moment
 /// matrix three (00, 01, 11).
 #[derive(Debug, Clone, Copy, Default)]
-pub struct LaneSums {
-    acc: [V; 2],
-    drho: V,
-    b: [V; 4],
-    m: [V; 3],
-    a: [V; 4],
-    weighted: [V; 2],
-    weight: V,
-    grad_c: [V; 2],
-    dk: V,
-    de: V,
-    eps_sum: V,
+pub struct LaneSums<V = f64x4> {
+    pub(super) acc: [V; 2],
+    pub(super) drho: V,
+    pub(super) b: [V; 4],
+    pub(super) m: [V; 3],
+    pub(super) a: [V; 4],
+    pub(super) weighted: [V; 2],
+    pub(super) weight: V,
+    pub(super) grad_c: [V; 2],
+    pub(super) dk: V,
+    pub(super) de: V,
+    pub(super) eps_sum: V,
 }
 
-impl LaneSums {
-    /// Add the four lanes' sums to particle i's sums (at the end of its
-    /// list). Between real particles the support and the Shepard weight
-    /// receive the same terms.
+impl<V: LaneSum> LaneSums<V> {
+    /// Add the lanes' sums to particle i's sums (at the end of its list).
+    /// Between real particles the support and the Shepard weight receive
+    /// the same terms.
     #[inline(always)]
     pub fn add_to<const TERMS: u8>(&self, s: &mut PairSums) {
         let t = TermSet::of(TERMS);
-        let lane = |v: V| v.reduce_add();
+        let lane = |v: V| v.sum();
         let mat = |m: &[V; 4]| Mat2::new(lane(m[0]), lane(m[1]), lane(m[2]), lane(m[3]));
         let vec = |v: &[V; 2]| Vec2::new(lane(v[0]), lane(v[1]));
         s.acc += vec(&self.acc);

@@ -42,6 +42,10 @@ struct Args {
     /// Repository root (where cases/ is).
     #[arg(long, default_value = ".")]
     root: PathBuf,
+    /// Extra case override for every scene, after the scene's own (e.g.
+    /// numerics.pair_precision=single); repeatable.
+    #[arg(long, value_name = "SECTION.KEY=VALUE")]
+    set: Vec<String>,
 }
 
 /// A benchmark scene: a case file with overrides and a step count.
@@ -123,7 +127,7 @@ const HEADER: &str =
 fn main() -> ExitCode {
     let args = Args::parse();
     let result = match &args.one {
-        Some(name) => run_one(&args.root, name, args.threads).map(|line| println!("{line}")),
+        Some(name) => run_one(&args.root, name, args.threads, &args.set).map(|line| println!("{line}")),
         None => drive(&args),
     };
     match result {
@@ -152,6 +156,7 @@ fn drive(args: &Args) -> Result<()> {
                 .arg(threads.to_string())
                 .arg("--root")
                 .arg(&args.root)
+                .args(args.set.iter().flat_map(|s| ["--set", s.as_str()]))
                 .output()
                 .with_context(|| format!("{}: cannot start the child", exe.display()))?;
             if !out.status.success() {
@@ -174,11 +179,16 @@ fn drive(args: &Args) -> Result<()> {
     Ok(())
 }
 
-fn run_one(root: &Path, name: &str, threads: usize) -> Result<String> {
+fn run_one(root: &Path, name: &str, threads: usize, extra: &[String]) -> Result<String> {
     let Some(b) = BENCHES.iter().find(|b| b.name == name) else {
         bail!("no benchmark scene {name}");
     };
-    let set: Vec<String> = b.set.iter().map(|s| s.to_string()).collect();
+    let set: Vec<String> = b
+        .set
+        .iter()
+        .map(|s| s.to_string())
+        .chain(extra.iter().cloned())
+        .collect();
     let case = load_case(&root.join(b.case), &set).map_err(|e| anyhow::anyhow!("{e}"))?;
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
     pool.install(|| {

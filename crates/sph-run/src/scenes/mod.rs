@@ -11,11 +11,11 @@ mod taylor_green;
 
 use serde::Serialize;
 use sph_core::{
-    DensityRelaxation, KEpsilon, LinearEos, MixingLength, PressureSmoothing, Scene, Slip, TailgateRamp,
+    DensityRelaxation, KEpsilon, LinearEos, MixingLength, PairPrecision, PressureSmoothing, Scene, Slip, TailgateRamp,
     TimeStepControl, Turbulence, Vec2, Wall,
 };
 
-use crate::case::{BedCondition, Case, SceneSection, TailgateMeasure, TurbulenceModel};
+use crate::case::{BedCondition, Case, PairPrecisionKey, SceneSection, TailgateMeasure, TurbulenceModel};
 
 pub use channel::{ChannelGeometry, ChannelSpec, GateSpec};
 
@@ -78,6 +78,10 @@ pub fn build_scene(case: &Case) -> BuiltScene {
     scene.density_diffusion = n.density_diffusion;
     scene.artificial_viscosity = n.artificial_viscosity;
     scene.skin = n.skin;
+    scene.pair_precision = match n.pair_precision {
+        PairPrecisionKey::Double => PairPrecision::Double,
+        PairPrecisionKey::Single => PairPrecision::Single,
+    };
     scene.spray_threshold = (n.spray_threshold > 0.0).then_some(n.spray_threshold);
     scene.time_step = TimeStepControl {
         cfl: n.cfl,
