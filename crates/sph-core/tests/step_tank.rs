@@ -17,7 +17,7 @@
 //! bound below guards the improvement; the sliding mode itself is an open
 //! issue.
 
-use sph_core::{LinearEos, ParticleInit, Scene, Simulation, Slip, Vec2, Wall};
+use sph_core::{LinearEos, PairPrecision, ParticleInit, Scene, Simulation, Slip, Vec2, Wall};
 
 const DX: f64 = 0.01;
 const STEP_X: f64 = 0.15;
@@ -84,7 +84,27 @@ fn corner_ghosts_balance_still_water_at_start() {
 /// and the pressure beside both corners is hydrostatic within 5 % of rho0 g H.
 #[test]
 fn water_over_the_step_stays_nearly_still() {
-    let mut sim = Simulation::new(step_tank()).unwrap();
+    still_water_over_the_step(PairPrecision::Double);
+}
+
+/// The same with the pair terms in single precision: the same bounds, and
+/// the largest speed within a factor two of the double run's (single's
+/// round-off does not stir still water).
+#[test]
+fn water_over_the_step_stays_nearly_still_in_single_precision() {
+    let single = still_water_over_the_step(PairPrecision::Single);
+    let double = still_water_over_the_step(PairPrecision::Double);
+    assert!(
+        single < 2.0 * double && single != double,
+        "max speed {single} m/s in single against {double} m/s in double"
+    );
+}
+
+/// Run the still-water check at `precision`; the largest speed after 0.5 s.
+fn still_water_over_the_step(precision: PairPrecision) -> f64 {
+    let mut scene = step_tank();
+    scene.pair_precision = precision;
+    let mut sim = Simulation::new(scene).unwrap();
     let scale = (9.81 * DEPTH).sqrt();
     let mut worst: f64 = 0.0;
     for k in 1..=20 {
@@ -118,6 +138,7 @@ fn water_over_the_step_stays_nearly_still() {
         }
     }
     assert!(near_corners > 10);
+    worst
 }
 
 /// The step's solid separates the stream over the upper bed from the still

@@ -994,6 +994,22 @@ mod tests {
         assert!(e.contains("widht"), "{e}");
     }
 
+    /// `numerics.pair_precision` takes "double" (the default) or
+    /// "single"; anything else is a one-line error naming the file, the key
+    /// and the value.
+    #[test]
+    fn pair_precision_is_double_single_or_an_error() {
+        assert_eq!(
+            parse_case(TANK, "t.toml", "t", &[]).unwrap().numerics.pair_precision,
+            PairPrecisionKey::Double
+        );
+        let c = parse_case(TANK, "t.toml", "t", &["numerics.pair_precision=\"single\"".into()]).unwrap();
+        assert_eq!(c.numerics.pair_precision, PairPrecisionKey::Single);
+        let text = TANK.replace("[scene]", "[numerics]\npair_precision = \"half\"\n[scene]");
+        let e = parse_case(&text, "bad.toml", "bad", &[]).unwrap_err().to_string();
+        assert!(e.contains("bad.toml") && e.contains("half") && !e.contains('\n'), "{e}");
+    }
+
     #[test]
     fn rejects_impossible_geometry() {
         let e = parse_case(TANK, "t.toml", "t", &["scene.depth=0.3".into()])
