@@ -164,7 +164,6 @@ pub struct Simulation {
     /// Single-precision records for the single-precision lanes (empty
     /// without them).
     pair_data32: Vec<PairData32>,
-    single_lanes: bool,
     k_eps_data: Vec<KEpsData>,
     k_eps_sums: Vec<KEpsSums>,
     /// Scratch of the pressure smoothing (the smoothed pressures).
@@ -251,7 +250,6 @@ impl Simulation {
             correction: Vec::new(),
             pair_data: Vec::new(),
             pair_data32: Vec::new(),
-            single_lanes: scene.pair_precision == PairPrecision::Single,
             k_eps_data: Vec::new(),
             k_eps_sums: Vec::new(),
             scratch: Vec::new(),
@@ -747,7 +745,7 @@ impl Simulation {
             ..self.terms
         };
         pack(&self.particles, self.scene.viscosity, &mut self.pair_data);
-        if self.single_lanes {
+        if self.scene.pair_precision == PairPrecision::Single {
             pack_f32(&self.pair_data, self.scene.eos.rho0, &mut self.pair_data32);
         }
         self.k_eps_sums.resize(n, KEpsSums::default());
