@@ -26,7 +26,8 @@
 //! gradient the turbulence models read; `rates::lanes` takes four real
 //! neighbours at a time in vector lanes, `rates::lanes_f32` eight in
 //! single precision where a scene asks for it), `timestep`, `solver`, `par`
-//! (how finely the parallel loops split);
+//! (how finely the parallel loops split, and [`HotWorkers`], the busy wait
+//! of the other workers during a run);
 //! output: `vorticity`, `point_probes`
 //! (pressure and velocity at fixed points averaged over every step of an
 //! output interval, free of the acoustic noise a frame samples).
@@ -94,6 +95,7 @@ pub use math::{Mat2, Real, Vec2};
 pub use mixing_length::MixingLength;
 pub use neighbours::{CellGrid, NeighbourList};
 pub use outflow::{momentum_depth, Outflow, StationField, Tailgate, TailgateRamp, TailgateState};
+pub use par::HotWorkers;
 pub use particles::{Kind, ParticleInit, Particles};
 pub use periodic::Periodic;
 pub use point_probes::{PointProbe, PointProbes, ProbeReading, ProbeRows, MIN_SUPPORT as PROBE_MIN_SUPPORT};

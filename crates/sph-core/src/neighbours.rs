@@ -39,6 +39,14 @@ pub struct CellGrid {
 pub const MAX_CELLS: usize = 64 << 20;
 
 impl CellGrid {
+    /// Empty the grid (it then holds no cell, and every search finds
+    /// nothing).
+    pub fn clear(&mut self) {
+        self.cell_start.clear();
+        self.entries.clear();
+        self.keys.clear();
+    }
+
     /// Cell side [m].
     pub fn cell(&self) -> Real {
         self.cell
@@ -126,10 +134,38 @@ impl CellGrid {
         &self.entries
     }
 
+    /// After the caller has put the particles in the grid's order (particle
+    /// `k` of the new order is `entries()[k]` of the old): number them so,
+    /// each cell's particles then being one run of consecutive indices.
+    pub fn renumber_sorted(&mut self) {
+        for (k, e) in self.entries.iter_mut().enumerate() {
+            *e = k as u32;
+        }
+        for c in 0..self.cell_start.len().saturating_sub(1) {
+            let (a, b) = (self.cell_start[c] as usize, self.cell_start[c + 1] as usize);
+            self.keys[a..b].fill(c as u32);
+        }
+    }
+
     /// Visit every particle index in the 3x3 cells around `x` (none if
     /// `x` is more than a cell outside the grid).
     #[inline]
     pub fn for_each_near(&self, x: Vec2, mut f: impl FnMut(u32)) {
+        self.for_each_run_near(x, |a, b| {
+            for &j in &self.entries[a..b] {
+                f(j);
+            }
+        });
+    }
+
+    /// Visit the 3x3 cells around `x` as runs `entries()[a..b]`, one for
+    /// each line of three cells (cells of one line are consecutive keys);
+    /// after [`Self::renumber_sorted`] a run is the particles `a..b`.
+    #[inline]
+    pub fn for_each_run_near(&self, x: Vec2, mut f: impl FnMut(usize, usize)) {
+        if self.cell_start.is_empty() {
+            return;
+        }
         let ix = ((x.x - self.origin.x) / self.cell).floor() as isize;
         let iy = ((x.y - self.origin.y) / self.cell).floor() as isize;
         // (major, minor) cell coordinates and counts: cells of one major
@@ -147,11 +183,10 @@ impl CellGrid {
         let (b0, b1) = (b0 as usize, b1 as usize);
         for line in (ia - 1).max(0)..=(ia + 1).min(na as isize - 1) {
             let first = line as usize * nb;
-            let a = self.cell_start[first + b0] as usize;
-            let b = self.cell_start[first + b1 + 1] as usize;
-            for &j in &self.entries[a..b] {
-                f(j);
-            }
+            f(
+                self.cell_start[first + b0] as usize,
+                self.cell_start[first + b1 + 1] as usize,
+            );
         }
     }
 }
@@ -259,14 +294,113 @@ impl NeighbourList {
     ) {
         debug_assert!(grid.cell() >= radius);
         let r_sq = radius * radius;
+        self.fill(n, hint, |i, slots| {
+            let stride = slots.len();
+            let xi = pos[i];
+            let mut found = Found::default();
+            grid.for_each_near(xi, |j| {
+                let d = xi - pos[j as usize];
+                if j as usize != i && d.norm_squared() < r_sq && keep(i, j as usize) {
+                    if found.listed + found.others == stride {
+                        found.over += 1;
+                    } else if (j as usize) < n {
+                        slots[found.listed] = j;
+                        found.listed += 1;
+                    } else {
+                        found.others += 1;
+                        slots[stride - found.others] = j;
+                    }
+                }
+            });
+            // The grid visits cells line by line and, with the particles
+            // sorted by a grid on the same lattice, meets the listed ones
+            // in ascending order.
+            let listed = &mut slots[..found.listed];
+            if !listed.is_sorted() {
+                listed.sort_unstable();
+            }
+            found
+        });
+    }
+
+    /// [`Self::build_filtered`] for real particles `0..n` in the order of
+    /// `reals` (a grid over `pos[..n]` alone, [`CellGrid::renumber_sorted`]
+    /// done) and images `pos[n..]` in `images` (a grid over them alone on
+    /// the same lattice, its indices counted from n; empty: none): each
+    /// line of cells is then one run of consecutive real particles, swept
+    /// without an index lookup or a branch, and `keep_image(i, j)` filters
+    /// the images only. The lists equal `build_filtered`'s over a grid of
+    /// all the particles on that lattice.
+    #[allow(clippy::too_many_arguments)]
+    pub fn build_sorted(
+        &mut self,
+        reals: &CellGrid,
+        images: &CellGrid,
+        pos: &[Vec2],
+        n: usize,
+        radius: Real,
+        hint: usize,
+        keep_image: impl Fn(usize, usize) -> bool + Sync,
+    ) {
+        debug_assert!(reals.cell() >= radius && (images.cell_start.is_empty() || images.cell() >= radius));
+        let r_sq = radius * radius;
+        self.fill(n, hint, |i, slots| {
+            let stride = slots.len();
+            let xi = pos[i];
+            let mut found = Found::default();
+            // The runs come line after line in ascending order.
+            reals.for_each_run_near(xi, |a, b| {
+                if found.listed + (b - a) <= stride {
+                    // Write every candidate, keep the ones inside.
+                    for (j, x) in pos[a..b].iter().enumerate() {
+                        let j = a + j;
+                        slots[found.listed] = j as u32;
+                        found.listed += ((xi - x).norm_squared() < r_sq && j != i) as usize;
+                    }
+                } else {
+                    for (j, x) in pos[a..b].iter().enumerate() {
+                        let j = a + j;
+                        if (xi - x).norm_squared() < r_sq && j != i {
+                            if found.listed == stride {
+                                found.over += 1;
+                            } else {
+                                slots[found.listed] = j as u32;
+                                found.listed += 1;
+                            }
+                        }
+                    }
+                }
+            });
+            images.for_each_near(xi, |e| {
+                let j = n + e as usize;
+                if (xi - pos[j]).norm_squared() < r_sq && keep_image(i, j) {
+                    if found.listed + found.others == stride {
+                        found.over += 1;
+                    } else {
+                        found.others += 1;
+                        slots[stride - found.others] = j as u32;
+                    }
+                }
+            });
+            found
+        });
+    }
+
+    /// The lists of particles `0..n`, each filled by `gather(i, slots)`:
+    /// its listed (real) neighbours in ascending order from the front of
+    /// the `stride` slots, the others (images) from the back, and how many
+    /// did not fit. The images are moved behind the listed ones and
+    /// sorted, the split and the reach are read off, and the whole is done
+    /// again with wider slots if any list overflowed. Every entry is
+    /// written for each particle before it is read (a list's slots beyond
+    /// its count are never read), so the last epoch's contents need no
+    /// clearing.
+    fn fill(&mut self, n: usize, hint: usize, gather: impl Fn(usize, &mut [u32]) -> Found + Sync) {
         if self.stride == 0 {
             self.stride = hint.max(8);
         }
         loop {
             let stride = self.stride;
-            // Every entry below is written for each particle before it is
-            // read (a list's slots beyond its count are never read), so the
-            // last epoch's contents need no clearing.
             self.counts.resize(n, 0);
             self.lower.resize(n, 0);
             self.listed.resize(n, 0);
@@ -278,35 +412,15 @@ impl NeighbourList {
                 .zip(self.lower.par_iter_mut().zip(self.listed.par_iter_mut()))
                 .enumerate()
                 .map(|(i, ((slots, count), (lower, listed_end)))| {
-                    let xi = pos[i];
-                    // Listed particles from the front of the slots, the
-                    // others (images, a few) from the back.
-                    let (mut ahead, mut others, mut over) = (0usize, 0usize, 0usize);
-                    grid.for_each_near(xi, |j| {
-                        let d = xi - pos[j as usize];
-                        if j as usize != i && d.norm_squared() < r_sq && keep(i, j as usize) {
-                            if ahead + others == stride {
-                                over += 1;
-                            } else if (j as usize) < n {
-                                slots[ahead] = j;
-                                ahead += 1;
-                            } else {
-                                others += 1;
-                                slots[stride - others] = j;
-                            }
-                        }
-                    });
+                    let Found {
+                        listed: ahead,
+                        others,
+                        over,
+                    } = gather(i, slots);
                     let c = ahead + others;
                     slots.copy_within(stride - others..stride, ahead);
                     *count = c as u32;
-                    // The grid visits cells line by line and, with the
-                    // particles sorted by a grid on the same lattice,
-                    // meets the listed ones in ascending order: then only
-                    // the images need sorting.
                     let listed = &mut slots[..c];
-                    if !listed[..ahead].is_sorted() {
-                        listed[..ahead].sort_unstable();
-                    }
                     listed[ahead..].sort_unstable();
                     let below = listed[..ahead].partition_point(|&j| (j as usize) < i);
                     *lower = below as u32;
@@ -326,6 +440,17 @@ impl NeighbourList {
             self.stride = overflow + overflow / 4 + 4;
         }
     }
+}
+
+/// What one particle's gather put in its slots (see [`NeighbourList::fill`]).
+#[derive(Debug, Default, Clone, Copy)]
+struct Found {
+    /// Listed neighbours, from the front.
+    listed: usize,
+    /// Other neighbours (images), from the back.
+    others: usize,
+    /// Neighbours that found no slot.
+    over: usize,
 }
 
 #[cfg(test)]
@@ -363,6 +488,45 @@ mod tests {
             }
             let reached = (0..n).any(|i| nl.upper_split(i).0.iter().any(|&j| j as usize == i + nl.reach()));
             prop_assert!(nl.reach() == 0 || reached);
+        }
+    }
+
+    proptest! {
+        /// The sorted build (reals in runs of their own grid, images in
+        /// theirs) gives the same lists as the build over one grid of all
+        /// the particles, with the same image filter.
+        #[test]
+        fn sorted_build_equals_the_build_over_all(pts in proptest::collection::vec((0.0f64..1.0, 0.0f64..0.3), 2..300),
+                                                  ghosts in proptest::collection::vec((-0.1f64..1.1, -0.1f64..0.0), 0..60),
+                                                  radius in 0.02f64..0.3) {
+            let reals: Vec<Vec2> = pts.iter().map(|&(x, y)| Vec2::new(x, y)).collect();
+            let n = reals.len();
+            let mut grid = CellGrid::default();
+            grid.build(&reals, radius).unwrap();
+            let mut pos: Vec<Vec2> = grid.entries().iter().map(|&i| reals[i as usize]).collect();
+            grid.renumber_sorted();
+            pos.extend(ghosts.iter().map(|&(x, y)| Vec2::new(x, y)));
+            let mut image_grid = CellGrid::default();
+            if pos.len() > n {
+                image_grid.build_aligned(&pos[n..], radius, Some(grid.origin())).unwrap();
+            }
+            // Drop every third image pair, as a sight rule would.
+            let keep = |i: usize, j: usize| j < n || !(i + j).is_multiple_of(3);
+            let mut sorted = NeighbourList::default();
+            sorted.build_sorted(&grid, &image_grid, &pos, n, radius, 4, keep);
+            let mut all_grid = CellGrid::default();
+            all_grid.build_aligned(&pos, radius, Some(grid.origin())).unwrap();
+            let mut all = NeighbourList::default();
+            all.build_filtered(&all_grid, &pos, n, radius, 4, keep);
+            for i in 0..n {
+                prop_assert_eq!(sorted.split(i), all.split(i));
+                prop_assert_eq!(sorted.upper_split(i), all.upper_split(i));
+            }
+            prop_assert_eq!(sorted.reach(), all.reach());
+            // Probes read the real grid: renumbered, it visits the sorted particles.
+            let mut seen = Vec::new();
+            grid.for_each_near(pos[0], |j| seen.push(j));
+            prop_assert!(seen.is_sorted() && seen.iter().all(|&j| (j as usize) < n) && seen.contains(&0));
         }
     }
 

@@ -143,7 +143,10 @@ pub struct Simulation {
     terms: RateTerms,
     particles: Particles,
     images: ImageSet,
+    /// The real particles' grid (they are sorted by its cells).
     grid: CellGrid,
+    /// The images' grid, on the same lattice (empty: no image).
+    image_grid: CellGrid,
     nl: NeighbourList,
     permute: PermuteScratch,
     order: Vec<u32>,
@@ -233,6 +236,7 @@ impl Simulation {
             particles,
             images: ImageSet::default(),
             grid: CellGrid::default(),
+            image_grid: CellGrid::default(),
             nl: NeighbourList::default(),
             permute: PermuteScratch::default(),
             order: Vec::new(),
@@ -922,6 +926,7 @@ impl Simulation {
         self.order.clear();
         self.order.extend_from_slice(self.grid.entries());
         self.particles.permute_real(&self.order, &mut self.permute);
+        self.grid.renumber_sorted();
 
         // Images: periodic copies first, then wall ghosts of real and periodic particles.
         let radius = self.list_radius;
@@ -938,23 +943,43 @@ impl Simulation {
             let (walls, pos) = (&self.walls, &self.particles.pos[..n]);
             // In parallel pieces, joined in particle order: the same images
             // in the same order whatever the number of threads.
-            let pieces: Vec<(ImageSet, Vec<u32>)> = (0..n)
+            // Each piece: its ghosts, its particles near a wall, and its
+            // first particle behind a wall (found with the same wall
+            // distance, so `check_state` does not compute it again).
+            type Piece = (ImageSet, Vec<u32>, Option<(usize, Real)>);
+            let pieces: Vec<Piece> = (0..n)
                 .into_par_iter()
                 .with_min_len(512)
                 .fold(
-                    || (ImageSet::default(), Vec::new()),
-                    |(mut ghosts, mut near), i| {
+                    || (ImageSet::default(), Vec::new(), None),
+                    |(mut ghosts, mut near, mut behind), i| {
                         walls.add_ghosts(i as u32, &id, pos[i], radius, &mut ghosts);
                         // Every particle within reach of a wall is watched, also one
                         // near a convex edge whose mirror images all fell to the other face.
-                        if walls.signed_distance(pos[i]).is_some_and(|d| d < radius) {
-                            near.push(i as u32);
+                        if let Some(d) = walls.signed_distance(pos[i]) {
+                            if d < radius {
+                                near.push(i as u32);
+                            }
+                            if d < 0.0 && behind.is_none() {
+                                behind = Some((i, -d));
+                            }
                         }
-                        (ghosts, near)
+                        (ghosts, near, behind)
                     },
                 )
                 .collect();
-            for (ghosts, near) in pieces {
+            if let Some((i, depth)) = pieces.iter().find_map(|piece| piece.2) {
+                let (x, id) = (self.particles.pos[i], self.particles.id[i]);
+                return Err(SphError::BehindWall {
+                    id,
+                    depth,
+                    x: x.x,
+                    y: x.y,
+                    time: self.time,
+                    step: self.stats.steps,
+                });
+            }
+            for (ghosts, near, _) in pieces {
                 self.images.append(ghosts);
                 self.near_wall.extend(near);
             }
@@ -969,24 +994,26 @@ impl Simulation {
         self.images
             .update(&mut self.particles, &self.scene.eos, self.scene.gravity);
 
-        // On the lattice of the sorting grid, so that the lists come out
-        // sorted (`CellGrid::build_aligned`).
-        let anchor = Some(self.grid.origin());
-        if self
-            .grid
-            .build_aligned(&self.particles.pos, self.list_radius, anchor)
+        // The images in a grid of their own on the sorting grid's lattice.
+        if self.images.is_empty() {
+            self.image_grid.clear();
+        } else if self
+            .image_grid
+            .build_aligned(&self.particles.pos[n..], self.list_radius, Some(self.grid.origin()))
             .is_none()
         {
             return Err(escaped(self));
         }
         let hint = (std::f64::consts::PI * (self.list_radius / self.scene.spacing).powi(2) * 1.6) as usize;
         let (pos, maps) = (&self.particles.pos, &self.images.maps);
-        let sees = |i: usize, j: usize| j < n || maps[j - n].sight.is_none_or(|s| s.seen_from(pos[i]));
-        self.nl.build_filtered(&self.grid, pos, n, self.list_radius, hint, sees);
+        let sees = |i: usize, j: usize| maps[j - n].sight.is_none_or(|s| s.seen_from(pos[i]));
+        self.nl
+            .build_sorted(&self.grid, &self.image_grid, pos, n, self.list_radius, hint, sees);
         Ok(())
     }
 
-    /// Escapes, wall crossings and density outside the band.
+    /// Escapes and density outside the band (a particle behind a wall is
+    /// found with the wall distances of the ghost loop in `rebuild`).
     fn check_state(&mut self) -> Result<(), SphError> {
         let p = &self.particles;
         let rho0 = self.scene.eos.rho0;
@@ -1019,18 +1046,6 @@ impl Simulation {
                     time,
                     step,
                 });
-            }
-            if let Some(d) = self.walls.signed_distance(x) {
-                if d < 0.0 {
-                    return Err(SphError::BehindWall {
-                        id,
-                        depth: -d,
-                        x: x.x,
-                        y: x.y,
-                        time,
-                        step,
-                    });
-                }
             }
         }
         Ok(())

@@ -21,7 +21,9 @@ struct Args {
     /// Override a case key, e.g. --set particles.spacing=0.005 (repeatable).
     #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
     set: Vec<String>,
-    /// Worker threads (default: all cores).
+    /// Worker threads (default: all cores). Give each its own core: below
+    /// 8 000 particles the other workers spin between a step's loops
+    /// instead of sleeping (`sph_core::HotWorkers`).
     #[arg(long, default_value_t = 0)]
     threads: usize,
     /// Also write one .vtu per frame and DIR/frames.pvd for ParaView.

@@ -10,7 +10,7 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
-use sph_core::{Simulation, SphError};
+use sph_core::{HotWorkers, Simulation, SphError};
 
 use crate::bed_writer::BedWriter;
 use crate::case::{Case, TurbulenceModel};
@@ -250,6 +250,8 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
         // carries on with.
         let result = if k > 0 {
             let target = (k as f64 * case.output.interval).min(case.time.end);
+            // The other workers spin through the frame's steps, not its output.
+            let _hot = HotWorkers::start(sim.n_fluid());
             sim.advance_to(target).and_then(|steps| sim.new_epoch().map(|_| steps))
         } else {
             Ok(0)

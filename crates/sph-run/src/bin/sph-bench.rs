@@ -14,7 +14,7 @@ use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
 use clap::Parser;
-use sph_core::Simulation;
+use sph_core::{HotWorkers, Simulation};
 use sph_run::load_case;
 use sph_run::scenes::build_scene;
 
@@ -219,6 +219,7 @@ fn run_one(root: &Path, name: &str, threads: usize, extra: &[String]) -> Result<
         let started = Instant::now();
         let mut sim = Simulation::new(build_scene(&case).scene).map_err(|e| anyhow::anyhow!("{name}: {e}"))?;
         let startup = started.elapsed().as_secs_f64();
+        let _hot = HotWorkers::start(sim.n_fluid());
         for _ in 0..10 {
             let dt = sim.stable_dt();
             sim.step(dt).map_err(|e| anyhow::anyhow!("{name}: warm-up: {e}"))?;
