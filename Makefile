@@ -13,9 +13,9 @@ PAPER_CASES := T1-dx005 T1b T5 T3 T2 T4 T7 T6 T1 T1-dx015
 RUNS ?= runs
 PAPER ?= reports/paper
 # Extra `--set` overrides for every paper run, and the spin-up left out of the analysis [s]:
-# 30 s: the dry start (T1-dx005) fills by about 12 s and the tailgate has the level at yt by
-# about 30 s; the other cases start full (session 28) and settle sooner, and one window keeps
-# the cases comparable.
+# 30 s: every case starts full (sessions 28-30: the jump 5 cm upstream of the drop, the
+# tailgate at yt from t = 0) and is in its final state within 10-20 s; the 30 s window is
+# the dry-start study's (sessions 22-25), kept so that studies compare.
 SET ?=
 SPIN_UP ?= 30
 # Threads per run: 1, so that `make -j2 reproduce-paper` runs two cases side by side.
