@@ -1,4 +1,4 @@
-"""Depth, mean velocity and Froude number of a supercritical stream at
+"""Depth, mean velocity and Froude number of a supercritical stream on a flat bed at
 x = 0.2, 0.35, 0.5 m (median over frames after 1.5 s; depth = top particle
 + half a spacing of 0.01 m).
 
