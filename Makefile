@@ -30,19 +30,25 @@ SNAPSHOTS_T4 := 15,18,22,24
 SNAPSHOTS_T6 := 30,40,50,60,70,80
 SNAPSHOTS_DEFAULT := 10,20,30
 
-.PHONY: FORCE help build test demo validate stability bench lint clean reproduce-paper reproduce-paper-quick paper-runs paper-analysis paper-report
+.PHONY: FORCE help build test demo validate stability bench lint clean clean-runs reproduce-paper reproduce-paper-quick paper-runs paper-analysis paper-report
 
 help:
 	@echo "make build     release build of the workspace"
 	@echo "make test      cargo test --workspace (what CI runs)"
 	@echo "make demo      a short dam break, output in runs/demo"
-	@echo "make validate  validation ladder at three resolutions -> reports/validation/"
+	@echo "make validate  validation ladder, each case at its spacings -> reports/validation/"
 	@echo "make bench     step-loop throughput (particle-steps/s), 1 and 2 threads -> reports/bench/bench.csv"
 	@echo "make stability stiff and extreme cases (cases/stability/matrix.toml) -> reports/stability.md"
 	@echo "make lint      cargo fmt --check and clippy -D warnings"
 	@echo "make reproduce-paper        all paper cases, probes, spectra, figures and reports/paper/REPORT.md"
 	@echo "                            (make -j2 runs two cases side by side; only what is out of date reruns)"
 	@echo "make reproduce-paper-quick  the same chain at 0.015 m spacing for 8 s, into runs-quick/ and reports/paper-quick/"
+	@echo "                            (without the resolution cases T1-dx015, T1-dx005: at 0.015 m they are T1)"
+	@echo "make paper-runs             the paper cases' runs only (RUNS/C/frames.parquet; PAPER_CASES=\"T1 T6\" for some)"
+	@echo "make paper-analysis         runs, probes, spectra and each case's figures (PAPER_CASES as above)"
+	@echo "make paper-report           the study figures and REPORT.md from reports/paper/data (no run)"
+	@echo "make clean                  cargo clean, and the quick study's runs-quick/ and reports/paper-quick/"
+	@echo "make clean-runs             delete runs/ (every run, checkpoints included)"
 
 build:
 	$(CARGO) build --release --workspace
@@ -70,8 +76,15 @@ lint:
 	$(CARGO) fmt --all -- --check
 	$(CARGO) clippy --workspace --all-targets -- -D warnings
 
+# Only what a build or the quick study makes; runs/ holds hours of simulation
+# (and maybe a run in progress): `make clean-runs` deletes it on purpose.
+# The committed figures and reports are never deleted here.
 clean:
-	rm -rf runs reports/validation/*.svg
+	$(CARGO) clean
+	rm -rf runs-quick reports/paper-quick
+
+clean-runs:
+	rm -rf runs
 
 # --- The paper study -------------------------------------------------------
 # Per case: cases/C.toml -> RUNS/C/frames.parquet (sph-run) -> probes.parquet
@@ -85,9 +98,13 @@ reproduce-paper:
 	-$(MAKE) -k paper-analysis
 	$(MAKE) paper-report
 
+# The quick chain runs every case at 0.015 m for 8 s, so the resolution
+# cases (T1 at 0.015 and 0.005 m) would be T1 again: left out. Its snapshots
+# are drawn at 2-8 s, inside its 8 s record.
 reproduce-paper-quick:
 	$(MAKE) reproduce-paper RUNS=runs-quick PAPER=reports/paper-quick SPIN_UP=3 \
-	  SET="--set particles.spacing=0.015 --set time.end=8"
+	  SET="--set particles.spacing=0.015 --set time.end=8" SNAPSHOT_TIMES=2,4,6,8 \
+	  PAPER_CASES="$(filter-out T1-dx015 T1-dx005,$(PAPER_CASES))"
 
 paper-runs: $(foreach c,$(PAPER_CASES),$(RUNS)/$(c)/frames.parquet)
 
@@ -126,11 +143,11 @@ $(PAPER)/%/pressure_spectra.svg: $(RUNS)/%/stats.parquet
 	$(RELEASE)/jump-chart spectra $(RUNS)/$*/spectra.parquet $< -o $(PAPER)/$* --title $*
 
 $(PAPER)/%/snapshots.done: $(RUNS)/%/frames.parquet
-	$(RELEASE)/jump-chart snapshots $< --times $(or $(SNAPSHOTS_$*),$(SNAPSHOTS_DEFAULT)) -o $(PAPER)/$* --title $*
+	$(RELEASE)/jump-chart snapshots $< --times $(or $(SNAPSHOT_TIMES),$(SNAPSHOTS_$*),$(SNAPSHOTS_DEFAULT)) -o $(PAPER)/$* --title $*
 	touch $@
 
 # The report's inputs are kept beside it, in git: each case's run.json and
-# its probes, spectra and stats (no frames; tens of kB per case), so that the
+# its probes, spectra and stats (no frames; about 1 MB per case), so that the
 # report can be drawn again, and a case added to it, when runs/ is gone (a new
 # machine, session 19). A copy replaces the case's whole set at once.
 DATA := $(PAPER)/data
@@ -151,13 +168,14 @@ paper-analysis: $(PAPER_FIGURES)
 # be drawn (a short run without the 26 cm station, say) is named and left
 # out; the report is written all the same.
 paper-report: | build
-	mkdir -p $(PAPER)
+	mkdir -p $(PAPER) $(DATA)
 	$(RELEASE)/jump-chart regime --runs $(DATA) -o $(PAPER)/regime.svg
 	if [ -f $(DATA)/T1/stats.parquet ] && [ -f $(DATA)/T1b/stats.parquet ]; then \
 	  $(RELEASE)/jump-chart compare --label T1a $(DATA)/T1/spectra.parquet --label T1b $(DATA)/T1b/spectra.parquet \
 	    --signal p --d 0.26 -o $(PAPER)/fig09_T1a_T1b_p26.svg || echo "$(PAPER)/fig09_T1a_T1b_p26.svg: not drawn (above)"; fi
-	set --; for r in T1-dx015:0.015 T1:0.010 T1-dx005:0.005; do c=$${r%%:*}; \
-	  [ -f $(DATA)/$$c/stats.parquet ] && set -- "$$@" --label "spacing $${r#*:} m" $(DATA)/$$c/spectra.parquet; done; \
+	set --; for c in T1-dx015 T1 T1-dx005; do [ -f $(DATA)/$$c/stats.parquet ] || continue; \
+	  dx=$$(sed -n 's/^ *"spacing": *\([0-9.e-]*\),*$$/\1/p' $(DATA)/$$c/run.json | head -n 1); \
+	  set -- "$$@" --label "spacing $${dx:-?} m" $(DATA)/$$c/spectra.parquet; done; \
 	if [ $$# -gt 2 ]; then $(RELEASE)/jump-chart compare "$$@" --signal eta_up -o $(PAPER)/resolution_eta_up.svg || \
 	  echo "$(PAPER)/resolution_eta_up.svg: not drawn (above)"; fi
 	$(RELEASE)/jump-chart report --runs $(DATA) --validation reports/validation/summary.csv -o $(PAPER)

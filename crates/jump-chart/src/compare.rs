@@ -31,17 +31,26 @@ pub fn load_runs(runs: &[(String, PathBuf)], signal: &str, d: Option<f64>) -> Re
             let spectra = read_spectra(path)?;
             let found = spectra.get(signal, d).cloned().ok_or_else(|| {
                 let has: Vec<String> = spectra.of_signal(signal).map(|s| station_name(s.d)).collect();
-                Error::NoData {
-                    path: path.clone(),
-                    what: format!(
+                let what = if has.is_empty() {
+                    let mut signals: Vec<&str> = spectra.spectra.iter().map(|s| s.signal.as_str()).collect();
+                    signals.sort_unstable();
+                    signals.dedup();
+                    format!("no spectrum of `{signal}` (the file has: {})", signals.join(", "))
+                } else if d.is_none() {
+                    format!(
+                        "`{signal}` has a spectrum per station ({}): choose one with --d",
+                        has.join(", ")
+                    )
+                } else {
+                    format!(
                         "no spectrum of `{signal}` at {} (`{signal}` has: {})",
                         station_name(d),
-                        if has.is_empty() {
-                            "nothing".to_string()
-                        } else {
-                            has.join(", ")
-                        }
-                    ),
+                        has.join(", ")
+                    )
+                };
+                Error::NoData {
+                    path: path.clone(),
+                    what,
                 }
             })?;
             Ok((label.clone(), found))
@@ -132,6 +141,16 @@ mod tests {
         let err = load_runs(&runs, "p", Some(0.2)).unwrap_err().to_string();
         assert!(
             err.ends_with("T1a.parquet: no spectrum of `p` at d = 0.2 m (`p` has: d = 0.07 m, d = 0.26 m)"),
+            "{err}"
+        );
+        let err = load_runs(&runs, "p", None).unwrap_err().to_string();
+        assert!(
+            err.ends_with("T1a.parquet: `p` has a spectrum per station (d = 0.07 m, d = 0.26 m): choose one with --d"),
+            "{err}"
+        );
+        let err = load_runs(&runs, "bogus", None).unwrap_err().to_string();
+        assert!(
+            err.ends_with("T1a.parquet: no spectrum of `bogus` (the file has: p)"),
             "{err}"
         );
     }

@@ -89,6 +89,23 @@ pub fn read_snapshots(path: &Path, times: &[f64]) -> Result<Snapshots> {
         });
     }
 
+    // A time further than one frame interval outside the record would be
+    // drawn as the first or last frame under its own name: refused.
+    let (first, last) = (frame_times[0], frame_times[frame_times.len() - 1]);
+    let interval = if frame_times.len() > 1 {
+        (last - first) / (frame_times.len() - 1) as f64
+    } else {
+        0.0
+    };
+    if let Some(&want) = times
+        .iter()
+        .find(|&&t| !(t >= first - interval - 1e-9 && t <= last + interval + 1e-9))
+    {
+        return Err(Error::NoData {
+            path: path.to_path_buf(),
+            what: format!("t = {want} s is outside the frames' record, t = {first} to {last} s"),
+        });
+    }
     let chosen: Vec<f64> = times.iter().map(|&want| nearest(&frame_times, want)).collect();
     let mut by_time: BTreeMap<u64, Snapshot> = chosen
         .iter()

@@ -166,6 +166,9 @@ fn real_main(command: Command) -> Result<()> {
             }
         }
         Command::Regime { runs, out } => {
+            if let Some(dir) = runs.iter().find(|d| !d.is_dir()) {
+                bail!("{}: --runs: no such folder", dir.display());
+            }
             let names: Vec<&str> = jump_chart::paper::TESTS.iter().map(|t| t.name).collect();
             let simulated = jump_chart::runs::simulated_types(&runs, &names)?;
             let svg = jump_chart::regime::regime_svg(&jump_chart::regime::chart_tests(&simulated))?;
@@ -251,6 +254,9 @@ fn real_main(command: Command) -> Result<()> {
             }
         }
         Command::Report { runs, validation, out } => {
+            if !runs.is_dir() {
+                bail!("{}: --runs: no such folder", runs.display());
+            }
             let command = format!(
                 "jump-chart report --runs {} --validation {} -o {}",
                 runs.display(),

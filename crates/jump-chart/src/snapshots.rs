@@ -390,6 +390,25 @@ mod tests {
         assert!(svg.count("rect") >= COLOUR_BAR_CELLS);
     }
 
+    /// Frames at 0, 6 and 9 s (an interval of 4.5 s): 13 s is drawn as the
+    /// last frame, 14 s and -5 s are refused rather than drawn under their names.
+    #[test]
+    fn a_time_beyond_the_record_is_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = frames(dir.path(), None);
+        assert_eq!(read_snapshots(&path, &[13.0]).unwrap().snapshots[0].t, 9.0);
+        for t in [14.0, -5.0] {
+            let err = read_snapshots(&path, &[6.0, t]).unwrap_err().to_string();
+            assert_eq!(
+                err,
+                format!(
+                    "{}: t = {t} s is outside the frames' record, t = 0 to 9 s",
+                    path.display()
+                )
+            );
+        }
+    }
+
     #[test]
     fn a_missing_vort_column_is_refused_by_name() {
         let dir = tempfile::tempdir().unwrap();

@@ -33,7 +33,7 @@ pub fn error_against_wall_time(case: &str, rows: &[SummaryRow]) -> Result<String
         chart
             .configure_mesh()
             .x_desc("wall-clock time of the step loop [s]")
-            .y_desc("relative error [-]")
+            .y_desc("relative error [-] (a metric named with [unit]: its value)")
             .y_label_formatter(&|v| format!("{v:.0e}"))
             .draw()?;
         let mut metrics: Vec<&str> = rows.iter().map(|r| r.metric.as_str()).collect();
@@ -53,7 +53,7 @@ pub fn error_against_wall_time(case: &str, rows: &[SummaryRow]) -> Result<String
             chart.draw_series(pts.iter().map(|r| Circle::new((r.wall_s, r.error), 4, colour.filled())))?;
             chart.draw_series(pts.iter().map(|r| {
                 Text::new(
-                    format!("dx={}", r.spacing),
+                    format!("dx={} m", r.spacing),
                     (r.wall_s, r.error),
                     ("sans-serif", 12).into_font(),
                 )
@@ -111,7 +111,10 @@ mod tests {
         let svg = error_against_wall_time("tank", &rows).unwrap();
         assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
         assert!(svg.contains("tank: error against run time"));
-        assert!(svg.contains("wall-clock time of the step loop [s]") && svg.contains("relative error [-]"));
+        assert!(
+            svg.contains("wall-clock time of the step loop [s]")
+                && svg.contains("relative error [-] (a metric named with [unit]: its value)")
+        );
         assert_eq!(svg.matches("<circle").count(), 3);
         // Balanced tags: every opened element is closed.
         let opened = svg.matches("<text").count();

@@ -112,6 +112,33 @@ fn regime_marks_simulated_types_from_run_labels() {
     assert!(!svg.contains("simulated: B-jump"));
 }
 
+/// A mistyped runs folder is an error, not a chart of observed types only
+/// or a report in which every case is "not run".
+#[test]
+fn a_runs_folder_that_does_not_exist_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let missing = dir.path().join("nosuch");
+    let m = missing.to_str().unwrap();
+    let svg = dir.path().join("regime.svg");
+    let out = jump_chart(&["regime", "--runs", m, "-o", svg.to_str().unwrap()]);
+    assert!(!out.status.success());
+    assert!(
+        stderr(&out).contains("nosuch: --runs: no such folder"),
+        "{}",
+        stderr(&out)
+    );
+    assert!(!svg.exists());
+    let report = dir.path().join("report");
+    let out = jump_chart(&["report", "--runs", m, "-o", report.to_str().unwrap()]);
+    assert!(!out.status.success());
+    assert!(
+        stderr(&out).contains("nosuch: --runs: no such folder"),
+        "{}",
+        stderr(&out)
+    );
+    assert!(!report.exists());
+}
+
 #[test]
 fn regime_refuses_a_mistyped_column_naming_file_and_column() {
     let dir = tempfile::tempdir().unwrap();
@@ -336,6 +363,7 @@ fn report_succeeds_with_no_runs_at_all() {
     let dir = tempfile::tempdir().unwrap();
     let out_dir = dir.path().join("reports/paper");
     let runs = dir.path().join("runs");
+    std::fs::create_dir(&runs).unwrap();
     let validation = dir.path().join("reports/validation/summary.csv");
     let (r, v, o) = (
         runs.to_str().unwrap(),

@@ -347,6 +347,24 @@ pub fn analyse(source: &dyn FrameSource, channel: &Channel, options: &Options) -
     // With the bed probes: p, u, v at every row time of bed.parquet after
     // the spin-up (a higher rate than the frames).
     if let Some(bed) = &options.bed {
+        // The bed probes of the same run end where its frames do (each file
+        // with its last interval); another run's would be taken silently.
+        let frames_end = times[times.len() - 1];
+        let interval = if times.len() > 1 {
+            (frames_end - times[0]) / (times.len() - 1) as f64
+        } else {
+            0.0
+        };
+        let bed_end = bed.t.last().copied().unwrap_or(f64::NAN);
+        let gap = (bed_end - frames_end).abs();
+        if gap.is_nan() || gap > 2.0 * interval + 0.05 {
+            return Err(Error::NoData {
+                path: bed.path.clone(),
+                reason: format!(
+                    "bed probes end at t = {bed_end} s, the frames at t = {frames_end} s: not the same run's bed.parquet?"
+                ),
+            });
+        }
         let first = bed.t.partition_point(|&t| t < spin_up - 1e-9 * spin_up.max(1.0));
         if bed.t.len() - first < 2 {
             return Err(Error::NoData {
@@ -500,11 +518,26 @@ impl Analysis {
 /// Reads `input`, analyses it and writes `output` atomically.
 pub fn run(input: &Path, output: &Path, options: &Options) -> Result<Analysis> {
     options.validate()?;
+    if is_same_file(input, output) {
+        return Err(Error::InvalidOption(format!(
+            "the output {} is the input frames file {}; writing it would destroy the frames",
+            output.display(),
+            input.display()
+        )));
+    }
     let file = open_frames(input)?;
     let mut analysis = analyse(&file, &file.channel, options)?;
     analysis.case_name = file.case_name.clone();
     write_probes(output, &analysis.rows, &analysis.metadata())?;
     Ok(analysis)
+}
+
+/// Whether two paths name one existing file (through links and `..`).
+pub fn is_same_file(a: &Path, b: &Path) -> bool {
+    match (a.canonicalize(), b.canonicalize()) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => false,
+    }
 }
 
 #[cfg(test)]
@@ -628,15 +661,28 @@ mod tests {
         assert_eq!(a.rows.iter().filter(|r| r.signal == "eta_up").count(), 4);
         let md = a.metadata();
         assert!(md.iter().any(|(k, v)| k == "bed_source" && v == "bed.parquet"));
-        // A bed file that ends before the spin-up is refused, naming it.
-        let mut short = bed;
+        // A bed file that ends long before the frames (another run's) is
+        // refused, naming it.
+        let mut short = bed.clone();
         short.t.truncate(4);
         short.values.truncate(4);
-        let options = Options {
-            bed: Some(short),
-            ..options
+        let refused = |bed: BedSeries| {
+            let options = Options {
+                bed: Some(bed),
+                ..options.clone()
+            };
+            analyse(&source, &c, &options).unwrap_err().to_string()
         };
-        let e = analyse(&source, &c, &options).unwrap_err().to_string();
+        let e = refused(short);
+        assert!(
+            e.starts_with("bed.parquet: bed probes end at t = 0.75 s, the frames at t = 2.5 s"),
+            "{e}"
+        );
+        // One with a single row after the spin-up, too.
+        let mut last = bed;
+        last.t.drain(..10);
+        last.values.drain(..10);
+        let e = refused(last);
         assert!(e.starts_with("bed.parquet: fewer than two bed-probe rows"), "{e}");
     }
 

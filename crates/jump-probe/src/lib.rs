@@ -77,7 +77,9 @@ pub mod kernel;
 pub mod output;
 pub mod surface;
 
-pub use analysis::{analyse, run, Analysis, Options, Probe, Stations, DEFAULT_DISTANCES, DEFAULT_SPIN_UP};
+pub use analysis::{
+    analyse, is_same_file, run, Analysis, Options, Probe, Stations, DEFAULT_DISTANCES, DEFAULT_SPIN_UP,
+};
 pub use bed_io::BedSeries;
 pub use error::{Error, Result};
 pub use field::{Field, Frame, Particle};

@@ -80,6 +80,12 @@ fn main() -> ExitCode {
 }
 
 fn real_main(cli: &Cli) -> Result<()> {
+    if let Some(bed) = cli.bed.as_deref().filter(|b| jump_probe::is_same_file(b, &cli.output)) {
+        anyhow::bail!(
+            "the output {} is the --bed file; writing it would destroy the bed probes",
+            bed.display()
+        );
+    }
     let options = Options {
         distances: cli.distances.clone(),
         spin_up: cli.spin_up,

@@ -348,6 +348,19 @@ fn refused(input: &Path, out: &Path) -> String {
     stderr
 }
 
+/// `-o` naming the frames file itself (through another spelling of the
+/// path) is refused, and the frames stay as they were.
+#[test]
+fn the_output_may_not_be_the_input() {
+    let (dir, input, _) = setup();
+    let before = std::fs::read(&input).unwrap();
+    let same = dir.path().join("out/../frames.parquet");
+    std::fs::create_dir_all(dir.path().join("out")).unwrap();
+    let msg = refused(&input, &same);
+    assert!(msg.contains("is the input frames file"), "{msg}");
+    assert_eq!(std::fs::read(&input).unwrap(), before);
+}
+
 #[test]
 fn missing_column_is_refused_without_output() {
     let dir = tempfile::tempdir().unwrap();

@@ -118,6 +118,17 @@ pub struct Report {
 /// Reads `input`, analyses it and writes `spectra.parquet` and
 /// `stats.parquet` into `out_dir` (all-or-nothing).
 pub fn run(input: &Path, out_dir: &Path, options: &Options) -> Result<Report> {
+    for name in [crate::output::SPECTRA_FILE, crate::output::STATS_FILE] {
+        let out = out_dir.join(name);
+        if let (Ok(a), Ok(b)) = (input.canonicalize(), out.canonicalize()) {
+            if a == b {
+                return Err(Error::InvalidOption(format!(
+                    "the output {} is the input probes file; writing it would destroy the probes",
+                    out.display()
+                )));
+            }
+        }
+    }
     let probes = read_probes(input)?;
     let analysis = analyse(&probes, options)?;
     let outputs = write_outputs(
@@ -220,6 +231,15 @@ pub fn analyse(probes: &Probes, options: &Options) -> Result<Analysis> {
         let spectrum = amplitude_spectrum(&uniform.value, uniform.dt, options.window);
         let h = harmonics(&spectrum, options.max_frequency);
         match &h {
+            None if options.max_frequency.is_some_and(|f| f < spectrum.df) => {
+                return Err(Error::InvalidOption(format!(
+                    "--max-frequency {} Hz lies below the first frequency of series {}'s spectrum, df = {} Hz (a record of {} s)",
+                    options.max_frequency.unwrap_or_default(),
+                    s.key,
+                    spectrum.df,
+                    1.0 / spectrum.df
+                )))
+            }
             None => notes.push(format!(
                 "series {}: constant after spin-up; peak_f and the harmonic ratios are NaN",
                 s.key

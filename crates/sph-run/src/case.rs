@@ -21,16 +21,21 @@ pub enum CaseError {
         reason: String,
     },
     /// TOML syntax or a key of the wrong type / unknown key.
-    #[error("{file}: {reason}")]
+    #[error("{file}{at}: {reason}")]
     Parse {
         /// Case file.
         file: String,
+        /// `:LINE:COL` of the error in the file, or empty.
+        at: String,
         /// What serde/toml reported, on one line.
         reason: String,
     },
-    /// A `--set` argument that is not `section.key=value`.
-    #[error("--set {arg}: {reason}")]
+    /// A `--set` argument that is not `section.key=value`, or whose value
+    /// does not fit the key.
+    #[error("{file}: --set {arg}: {reason}")]
     Override {
+        /// Case file the override applies to.
+        file: String,
         /// The argument.
         arg: String,
         /// Why it was refused.
@@ -552,20 +557,21 @@ pub fn load_case(path: &Path, overrides: &[String]) -> Result<Case, CaseError> {
 }
 
 /// Parse case text (see [`load_case`]); `file` names it in errors.
+///
+/// An error in the file names its line, column and dotted key (`FILE:LINE:COL:
+/// KEY: reason`); an error that only the overrides bring in names the first
+/// `--set` that brings it.
 pub fn parse_case(text: &str, file: &str, default_name: &str, overrides: &[String]) -> Result<Case, CaseError> {
-    let mut table: toml::Table = text.parse().map_err(|e: toml::de::Error| CaseError::Parse {
-        file: file.into(),
-        reason: one_line(&e),
-    })?;
+    let in_file = |e: &toml::de::Error| located(text, file, e);
+    let mut table: toml::Table = text.parse().map_err(|e| in_file(&e))?;
+    let base = table.clone();
     for arg in overrides {
-        apply_override(&mut table, arg)?;
+        apply_override(&mut table, file, arg)?;
     }
-    let mut case: Case = toml::Value::Table(table)
-        .try_into()
-        .map_err(|e: toml::de::Error| CaseError::Parse {
-            file: file.into(),
-            reason: one_line(&e),
-        })?;
+    let mut case: Case = match toml::Value::Table(table).try_into() {
+        Ok(case) => case,
+        Err(e) => return Err(blame(text, file, base, overrides, &e)),
+    };
     if case.name.is_empty() {
         case.name = default_name.to_string();
     }
@@ -573,16 +579,92 @@ pub fn parse_case(text: &str, file: &str, default_name: &str, overrides: &[Strin
     Ok(case)
 }
 
-fn one_line(e: &toml::de::Error) -> String {
-    let msg = e.message().replace('\n', " ");
-    match e.span() {
-        Some(span) => format!("{msg} (at byte {})", span.start),
-        None => msg,
+/// The error of a case that does not deserialise, put where it comes from:
+/// the file's own text when the file alone fails with it (with the text's
+/// spans), else the first override after which the case fails with it.
+fn blame(text: &str, file: &str, base: toml::Table, overrides: &[String], e: &toml::de::Error) -> CaseError {
+    match toml::from_str::<Case>(text) {
+        Err(here) if here.message() == e.message() || overrides.is_empty() => return located(text, file, &here),
+        _ => {}
+    }
+    // The first override after which the case fails with the final error.
+    let mut table = base;
+    for arg in overrides {
+        if apply_override(&mut table, file, arg).is_err() {
+            break;
+        }
+        if let Err(here) = toml::Value::Table(table.clone()).try_into::<Case>() {
+            if here.message() == e.message() {
+                return CaseError::Override {
+                    file: file.into(),
+                    arg: arg.clone(),
+                    reason: one_line(&here),
+                };
+            }
+        }
+    }
+    CaseError::Parse {
+        file: file.into(),
+        at: String::new(),
+        reason: one_line(e),
     }
 }
 
-fn apply_override(table: &mut toml::Table, arg: &str) -> Result<(), CaseError> {
+/// A TOML error's message on one line.
+fn one_line(e: &toml::de::Error) -> String {
+    e.message().trim().replace('\n', " ")
+}
+
+/// A TOML error of `file`'s `text`, at its line and column, with the key
+/// dotted with its section (`particles.spacing`) when the error's span sits on
+/// a `key = value` line; just the message when the error has no span.
+fn located(text: &str, file: &str, e: &toml::de::Error) -> CaseError {
+    let msg = one_line(e);
+    let Some(span) = e.span() else {
+        return CaseError::Parse {
+            file: file.into(),
+            at: String::new(),
+            reason: msg,
+        };
+    };
+    let start = span.start.min(text.len());
+    let Some(before) = text.get(..start) else {
+        return CaseError::Parse {
+            file: file.into(),
+            at: String::new(),
+            reason: msg,
+        };
+    };
+    let line_no = before.matches('\n').count() + 1;
+    let line_start = before.rfind('\n').map_or(0, |k| k + 1);
+    let col = before[line_start..].chars().count() + 1;
+    let line = text[line_start..].lines().next().unwrap_or("");
+    let key = line
+        .split_once('=')
+        .map(|(k, _)| k.trim())
+        .filter(|k| !k.is_empty() && !k.starts_with('[') && !k.starts_with('#'));
+    // The section is the last table header above the line.
+    let section = before[..line_start]
+        .lines()
+        .rev()
+        .map(str::trim)
+        .find(|l| l.starts_with('['))
+        .map(|l| l.trim_matches(|c| c == '[' || c == ']').trim());
+    let reason = match (section, key) {
+        (Some(s), Some(k)) => format!("{s}.{k}: {msg}"),
+        (None, Some(k)) => format!("{k}: {msg}"),
+        _ => msg,
+    };
+    CaseError::Parse {
+        file: file.into(),
+        at: format!(":{line_no}:{col}"),
+        reason,
+    }
+}
+
+fn apply_override(table: &mut toml::Table, file: &str, arg: &str) -> Result<(), CaseError> {
     let err = |reason: &str| CaseError::Override {
+        file: file.into(),
         arg: arg.into(),
         reason: reason.into(),
     };
@@ -590,6 +672,26 @@ fn apply_override(table: &mut toml::Table, arg: &str) -> Result<(), CaseError> {
     let path: Vec<&str> = key.trim().split('.').collect();
     if path.iter().any(|p| p.is_empty()) {
         return Err(err("empty key component"));
+    }
+    if let [key] = path[..] {
+        // The case's own keys, and whole sections given as inline tables.
+        const TOP: [&str; 10] = [
+            "name",
+            "description",
+            "time",
+            "output",
+            "particles",
+            "fluid",
+            "numerics",
+            "scene",
+            "turbulence",
+            "validation",
+        ];
+        if !TOP.contains(&key) {
+            return Err(err(&format!(
+                "`{key}` needs its section, section.key=value (e.g. particles.spacing; cases/README.md lists every key)"
+            )));
+        }
     }
     // A value is TOML if it parses as one, otherwise a bare string.
     let value = format!("v = {raw}")
@@ -609,6 +711,13 @@ fn apply_override(table: &mut toml::Table, arg: &str) -> Result<(), CaseError> {
     cur.insert(last.to_string(), value);
     Ok(())
 }
+
+/// Most particles a case may start with: 1e7 need about 10 GB.
+pub const MAX_PARTICLES: f64 = 1e7;
+
+/// Highest Mach number of the inflow or tailwater a channel may have (0.1 is
+/// the usual bound of weak compressibility: between the two, a warning).
+pub const MAX_MACH: f64 = 0.3;
 
 /// A finite number above zero (NaN is not).
 fn is_positive(v: f64) -> bool {
@@ -642,6 +751,14 @@ fn check_case(case: &Case, file: &str) -> Result<(), CaseError> {
         if !(v > 0.0 && v.is_finite()) {
             return invalid(key, v, "must be a positive number");
         }
+    }
+    let hr = case.particles.h_over_spacing;
+    if !(1.0..=3.0).contains(&hr) {
+        return invalid(
+            "particles.h_over_spacing",
+            hr,
+            "must lie in [1, 3] (the Wendland kernel needs 1-3 spacings; the paper's 1.5)",
+        );
     }
     if case.fluid.viscosity < 0.0 {
         return invalid("fluid.viscosity", case.fluid.viscosity, "must not be negative");
@@ -690,6 +807,35 @@ fn check_case(case: &Case, file: &str) -> Result<(), CaseError> {
             Ok(())
         }
     };
+    // The water the scene starts with or holds, against what the machine can
+    // hold (under 1 KiB a particle at large counts, BENCHMARKS.md).
+    let water_area = match &case.scene {
+        SceneSection::Channel {
+            length,
+            step_height,
+            inflow_depth,
+            tailwater_depth,
+            ..
+        } => length * (step_height + inflow_depth).max(*tailwater_depth),
+        SceneSection::Tank { width, depth, .. } => width * depth,
+        SceneSection::Poiseuille { gap, length, .. } => gap * length,
+        SceneSection::TaylorGreen { side, .. } => side * side,
+        SceneSection::DamBreak {
+            column_width,
+            column_height,
+            ..
+        } => column_width * column_height,
+    };
+    let particles = water_area / (dx * dx);
+    if particles > MAX_PARTICLES {
+        return invalid(
+            "particles.spacing",
+            dx,
+            &format!(
+                "about {particles:.1e} particles, more than the {MAX_PARTICLES:.0e} this build runs (about 1 KiB each)"
+            ),
+        );
+    }
     match &case.scene {
         SceneSection::Channel { .. } => {}
         SceneSection::Tank { width, depth, height } => {
@@ -795,6 +941,13 @@ fn check_case(case: &Case, file: &str) -> Result<(), CaseError> {
         if *step_height > 0.0 && step_x.is_none() {
             return invalid("scene.step_height", *step_height, "a drop needs scene.step_x");
         }
+        if step_height >= height {
+            return invalid(
+                "scene.step_height",
+                *step_height,
+                "as high as the domain (scene.height) or higher",
+            );
+        }
         if step_height + inflow_depth > *height || tailwater_depth > height {
             return invalid("scene.height", *height, "lower than the water surface");
         }
@@ -868,6 +1021,16 @@ fn check_case(case: &Case, file: &str) -> Result<(), CaseError> {
         }
         let froude = inflow_velocity / (case.fluid.gravity[1].abs() * inflow_depth).sqrt();
         let mach = inflow_velocity.max(tailwater_velocity.unwrap_or(0.0)) / case.fluid.c0;
+        if mach > MAX_MACH {
+            return invalid(
+                "fluid.c0",
+                case.fluid.c0,
+                &format!(
+                    "Mach number {mach:.3} of the inflow or tailwater: weak compressibility needs c0 at least {:.0} times the flow speed",
+                    1.0 / MAX_MACH
+                ),
+            );
+        }
         if mach > 0.1 {
             tracing::warn!("{file}: fluid.c0 = {}: Mach number {mach:.3} above 0.1", case.fluid.c0);
         }
@@ -1008,6 +1171,66 @@ mod tests {
         let text = TANK.replace("[scene]", "[numerics]\npair_precision = \"half\"\n[scene]");
         let e = parse_case(&text, "bad.toml", "bad", &[]).unwrap_err().to_string();
         assert!(e.contains("bad.toml") && e.contains("half") && !e.contains('\n'), "{e}");
+    }
+
+    /// A value of the wrong type is named by file, line, column and dotted
+    /// key; one an override brings in is blamed on that `--set`.
+    #[test]
+    fn a_wrong_type_names_its_line_and_key_or_its_override() {
+        let text = TANK.replace("spacing = 0.01", "spacing = true");
+        let e = parse_case(&text, "bad.toml", "bad", &[]).unwrap_err().to_string();
+        let line = text.lines().position(|l| l.contains("spacing = true")).unwrap() + 1;
+        assert!(e.starts_with(&format!("bad.toml:{line}:")), "{e}");
+        assert!(
+            e.contains("particles.spacing: invalid type: boolean `true`, expected f64"),
+            "{e}"
+        );
+        let e = parse_case(TANK, "t.toml", "t", &["time.end=2".into(), "time.end=abc".into()])
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("t.toml: --set time.end=abc: invalid type: string"), "{e}");
+        let e = parse_case(TANK, "t.toml", "t", &["spacing=0.02".into()])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("t.toml: --set spacing=0.02: `spacing` needs its section"),
+            "{e}"
+        );
+        let e = parse_case(TANK, "t.toml", "t", &["time.ned=2".into()])
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("t.toml: --set time.ned=2: unknown field `ned`"), "{e}");
+        // A syntax error: its line and column.
+        let text = TANK.replace("width = 0.2", "width = 0.2 0.3");
+        let line = text.lines().position(|l| l.contains("width = 0.2 0.3")).unwrap() + 1;
+        let e = parse_case(&text, "bad.toml", "bad", &[]).unwrap_err().to_string();
+        assert!(e.starts_with(&format!("bad.toml:{line}:")) && !e.contains('\n'), "{e}");
+    }
+
+    /// Geometry and numbers the machine or the scheme cannot take.
+    #[test]
+    fn rejects_too_many_particles_and_a_stray_kernel_or_sound_speed() {
+        let e = parse_case(TANK, "t.toml", "t", &["particles.spacing=1e-5".into()])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("particles.spacing") && e.contains("particles, more than"),
+            "{e}"
+        );
+        for h in ["0.5", "3.5"] {
+            let e = parse_case(TANK, "t.toml", "t", &[format!("particles.h_over_spacing={h}")])
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains("particles.h_over_spacing") && e.contains("[1, 3]"), "{e}");
+        }
+        let t1 = |set: &[&str]| load_repo_case("T1.toml", set).map(|_| ()).map_err(|e| e.to_string());
+        // T1's 1.93 m/s stream: Mach 0.19 at c0 = 10 m/s passes (with a
+        // warning), 0.39 at 5 m/s does not.
+        assert!(t1(&["fluid.c0=10"]).is_ok());
+        let e = t1(&["fluid.c0=5"]).unwrap_err();
+        assert!(e.contains("fluid.c0 = 5: Mach number 0.386"), "{e}");
+        let e = t1(&["scene.step_height=0.4"]).unwrap_err();
+        assert!(e.contains("scene.step_height = 0.4: as high as the domain"), "{e}");
     }
 
     #[test]

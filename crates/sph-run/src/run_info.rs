@@ -62,7 +62,7 @@ pub struct RunInfo {
     pub finished: serde_json::Value,
     /// Particle-steps per second of the step loop.
     pub particle_steps_per_s: f64,
-    /// Last checkpoint written (none yet: resume arrives with the robustness work).
+    /// The checkpoint file left in the run folder (an unfinished run), or none.
     pub checkpoint: Option<String>,
     /// Head of the outflow buffer at each frame, (t [s], head [m]); it
     /// moves only under a tailgate (`scene.tailgate`).

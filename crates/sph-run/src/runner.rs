@@ -148,6 +148,12 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
         None => RunLock::acquire(&opts.out)?,
     };
     let _ = std::fs::remove_file(opts.out.join(crate::checkpoint::FINAL));
+    // A run that starts afresh replaces the whole earlier run of the folder,
+    // its ParaView series too (kept, it would sit beside the new frames).
+    if resumed.is_none() {
+        let _ = std::fs::remove_dir_all(opts.out.join("vtk"));
+        let _ = std::fs::remove_file(opts.out.join("frames.pvd"));
+    }
     let mut sim = match start {
         Some(c) => Simulation::resume(built.scene, &c.solver),
         None => Simulation::new(built.scene),

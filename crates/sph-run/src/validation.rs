@@ -279,6 +279,66 @@ pub fn observed_orders(rows: &mut [SummaryRow]) {
     }
 }
 
+/// Rows of a `summary.csv` written by [`summary_csv`]; `Err` names the line.
+pub fn parse_summary_csv(text: &str) -> Result<Vec<SummaryRow>, String> {
+    let mut lines = text.lines().enumerate();
+    match lines.next() {
+        Some((_, h)) if h.trim() == "case,spacing,particles,steps,wall_s,metric,error,order" => {}
+        _ => return Err("line 1: not a validation summary (header case,spacing,...,order)".into()),
+    }
+    let mut rows = Vec::new();
+    for (k, line) in lines.filter(|(_, l)| !l.trim().is_empty()) {
+        let bad = |what: &str| format!("line {}: {what}", k + 1);
+        let f: Vec<&str> = line.split(',').collect();
+        if f.len() != 8 {
+            return Err(bad(&format!("{} fields, expected 8", f.len())));
+        }
+        let num = |i: usize, name: &str| {
+            f[i].trim()
+                .parse::<f64>()
+                .map_err(|_| bad(&format!("{name} `{}` is not a number", f[i])))
+        };
+        rows.push(SummaryRow {
+            case: f[0].to_string(),
+            spacing: num(1, "spacing")?,
+            particles: num(2, "particles")?,
+            steps: f[3]
+                .trim()
+                .parse()
+                .map_err(|_| bad(&format!("steps `{}` is not a count", f[3])))?,
+            wall_s: num(4, "wall_s")?,
+            metric: f[5].to_string(),
+            error: num(6, "error")?,
+            order: None,
+        });
+    }
+    Ok(rows)
+}
+
+/// The rows of an earlier summary with those of a new ladder run put in:
+/// every (case, spacing) the new run scored replaces all of its old rows, the
+/// others are kept. Cases in the order they first appear (old, then new),
+/// each coarse to fine, so that [`observed_orders`] finds the coarser rung.
+pub fn merge_summary(old: Vec<SummaryRow>, new: Vec<SummaryRow>) -> Vec<SummaryRow> {
+    let replaced = |r: &SummaryRow| new.iter().any(|n| n.case == r.case && n.spacing == r.spacing);
+    let mut rows: Vec<SummaryRow> = old.into_iter().filter(|r| !replaced(r)).collect();
+    rows.extend(new);
+    let mut cases: Vec<String> = Vec::new();
+    for r in &rows {
+        if !cases.contains(&r.case) {
+            cases.push(r.case.clone());
+        }
+    }
+    let rank = |c: &str| cases.iter().position(|x| x == c).unwrap_or(usize::MAX);
+    // A stable sort keeps each rung's metrics in the order they were scored.
+    rows.sort_by(|a, b| rank(&a.case).cmp(&rank(&b.case)).then(b.spacing.total_cmp(&a.spacing)));
+    for r in &mut rows {
+        r.order = None;
+    }
+    observed_orders(&mut rows);
+    rows
+}
+
 /// `summary.csv` text.
 pub fn summary_csv(rows: &[SummaryRow]) -> String {
     let mut s = String::from("case,spacing,particles,steps,wall_s,metric,error,order\n");
@@ -295,6 +355,64 @@ pub fn summary_csv(rows: &[SummaryRow]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn row(case: &str, spacing: f64, metric: &str, error: f64) -> SummaryRow {
+        SummaryRow {
+            case: case.into(),
+            spacing,
+            particles: 100.0,
+            steps: 10,
+            wall_s: 1.5,
+            metric: metric.into(),
+            error,
+            order: None,
+        }
+    }
+
+    #[test]
+    fn a_summary_reads_back_what_it_wrote() {
+        let mut rows = vec![row("a", 0.02, "depth", 0.04), row("a", 0.01, "depth", 0.01)];
+        observed_orders(&mut rows);
+        let back = parse_summary_csv(&summary_csv(&rows)).unwrap();
+        assert_eq!(back.len(), 2);
+        assert_eq!((back[1].case.as_str(), back[1].spacing, back[1].steps), ("a", 0.01, 10));
+        assert_eq!(back[1].metric, "depth");
+        assert!((back[1].error - 0.01).abs() < 1e-12);
+        let e = parse_summary_csv("case,spacing,particles,steps,wall_s,metric,error,order\na,0.01,1,2,3,m,x,\n")
+            .unwrap_err();
+        assert!(e.starts_with("line 2: error `x`"), "{e}");
+        assert!(parse_summary_csv("x,y\n").unwrap_err().starts_with("line 1"));
+    }
+
+    #[test]
+    fn a_partial_ladder_run_replaces_only_its_own_rungs() {
+        let old = vec![
+            row("a", 0.02, "depth", 0.04),
+            row("a", 0.01, "depth", 0.01),
+            row("b", 0.02, "front", 0.3),
+            row("b", 0.02, "lag", 0.2),
+        ];
+        // b rerun at its coarse rung with one metric gone; a new case c.
+        let new = vec![row("b", 0.02, "front", 0.1), row("c", 0.05, "x", 1.0)];
+        let rows = merge_summary(old, new);
+        let keys: Vec<(&str, f64, &str)> = rows
+            .iter()
+            .map(|r| (r.case.as_str(), r.spacing, r.metric.as_str()))
+            .collect();
+        assert_eq!(
+            keys,
+            vec![
+                ("a", 0.02, "depth"),
+                ("a", 0.01, "depth"),
+                ("b", 0.02, "front"),
+                ("c", 0.05, "x")
+            ]
+        );
+        assert!((rows[2].error - 0.1).abs() < 1e-12);
+        // Orders recomputed: a's fine rung is second order against its coarse one.
+        assert!((rows[1].order.unwrap() - 2.0).abs() < 1e-9);
+        assert!(rows[0].order.is_none() && rows[2].order.is_none());
+    }
 
     #[test]
     fn poiseuille_series_limits() {

@@ -99,4 +99,17 @@ fn good_case_writes_frames_and_run_json() {
     assert!(frames[1].id.windows(2).all(|w| w[0] < w[1]), "rows sorted by id");
     assert!(out_dir.path().join("frames.pvd").exists());
     assert!(out_dir.path().join("vtk/frame_00002.vtu").exists());
+
+    // A fresh run into the same folder without --vtk replaces the whole
+    // earlier run: no ParaView series of the old frames is left beside it.
+    let out = Command::new(env!("CARGO_BIN_EXE_sph-run"))
+        .arg(root().join("cases/validation/hydrostatic.toml"))
+        .arg("--out")
+        .arg(out_dir.path())
+        .args(["--set", "particles.spacing=0.04", "--set", "time.end=0.05", "-q"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(!out_dir.path().join("frames.pvd").exists());
+    assert!(!out_dir.path().join("vtk").exists());
 }

@@ -1,7 +1,7 @@
 //! `sph-stability`: run the stability matrix and write `reports/stability.md`.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::process::{Command, ExitCode};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
@@ -13,7 +13,7 @@ use sph_run::stability::{frame_balance, load_matrix, report, Outcome, StabilityR
 /// Run every case of the stability matrix (each its own `sph-run` process,
 /// one thread each) and write the report.
 #[derive(Parser, Debug)]
-#[command(version, about)]
+#[command(version)]
 struct Args {
     /// Matrix file.
     #[arg(default_value = "cases/stability/matrix.toml")]
@@ -116,8 +116,17 @@ fn run_child(
     Ok(Outcome::from_exit(output.status.code(), last))
 }
 
-fn main() -> Result<()> {
-    let args = Args::parse();
+fn main() -> ExitCode {
+    match run(Args::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(args: Args) -> Result<()> {
     let matrix = load_matrix(&args.matrix)?;
     let root = std::env::current_dir()?;
     let sph_run = match &args.sph_run {

@@ -2,17 +2,18 @@
 //! it against its reference and write `summary.csv` (error against wall time).
 
 use std::path::PathBuf;
+use std::process::ExitCode;
 
 use anyhow::{Context, Result};
 use clap::Parser;
 use sph_run::frames_reader::read_frames;
 use sph_run::run_info::read_run_summary;
-use sph_run::validation::{observed_orders, score_run, summary_csv, Score, SummaryRow};
-use sph_run::{load_case, run_case, RunOptions, RunOutcome};
+use sph_run::validation::{merge_summary, parse_summary_csv, score_run, summary_csv, Score, SummaryRow};
+use sph_run::{load_case, run_case, CaseError, RunOptions, RunOutcome};
 
 /// Run the validation ladder and write the error-against-run-time summary.
 #[derive(Parser, Debug)]
-#[command(version, about)]
+#[command(version)]
 struct Args {
     /// Case files (each with a [validation] section).
     #[arg(required = true)]
@@ -20,14 +21,16 @@ struct Args {
     /// Where the runs go.
     #[arg(long, default_value = "runs/validation")]
     runs: PathBuf,
-    /// Summary CSV to write.
+    /// Summary CSV to write. If it exists, the rungs run now replace their own
+    /// rows (same case and spacing) and every other row is kept.
     #[arg(long, default_value = "reports/validation/summary.csv")]
     summary: PathBuf,
     /// Reference data folder.
     #[arg(long, default_value = "data")]
     data: PathBuf,
-    /// Extra overrides for every run (e.g. time.end=0.5 for a smoke test).
-    #[arg(long = "set")]
+    /// Extra override for every run, KEY=VALUE (e.g. time.end=0.5 for a smoke
+    /// test); repeat for more.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
     set: Vec<String>,
     /// Worker threads.
     #[arg(long, default_value_t = 0)]
@@ -42,8 +45,25 @@ struct Args {
     rescore: bool,
 }
 
-fn main() -> Result<()> {
-    let args = Args::parse();
+fn main() -> ExitCode {
+    match run(Args::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            // A bad case file or override exits as sph-run does.
+            ExitCode::from(if e.downcast_ref::<CaseError>().is_some() { 2 } else { 1 })
+        }
+    }
+}
+
+fn run(args: Args) -> Result<()> {
+    // The earlier summary is read first, so a malformed one stops the ladder
+    // before it runs rather than after.
+    let old = match std::fs::read_to_string(&args.summary) {
+        Ok(text) => parse_summary_csv(&text).map_err(|e| anyhow::anyhow!("{}: {e}", args.summary.display()))?,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Vec::new(),
+        Err(e) => anyhow::bail!("{}: cannot read: {e}", args.summary.display()),
+    };
     let mut rows = Vec::new();
     let mut stopped = Vec::new();
     for path in &args.cases {
@@ -123,9 +143,15 @@ fn main() -> Result<()> {
             }
         }
     }
-    observed_orders(&mut rows);
-    if let Some(dir) = args.summary.parent() {
-        std::fs::create_dir_all(dir)?;
+    if rows.is_empty() {
+        anyhow::bail!(
+            "no rung was run (no case has a [validation] section); {} left as it was",
+            args.summary.display()
+        );
+    }
+    let rows = merge_summary(old, rows);
+    if let Some(dir) = args.summary.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create", dir.display()))?;
     }
     sph_run::atomic::write(&args.summary, summary_csv(&rows).as_bytes())?;
     print!("{}", summary_csv(&rows));
