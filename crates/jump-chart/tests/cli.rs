@@ -118,25 +118,17 @@ fn regime_marks_simulated_types_from_run_labels() {
 fn a_runs_folder_that_does_not_exist_is_refused() {
     let dir = tempfile::tempdir().unwrap();
     let missing = dir.path().join("nosuch");
-    let m = missing.to_str().unwrap();
-    let svg = dir.path().join("regime.svg");
-    let out = jump_chart(&["regime", "--runs", m, "-o", svg.to_str().unwrap()]);
-    assert!(!out.status.success());
-    assert!(
-        stderr(&out).contains("nosuch: --runs: no such folder"),
-        "{}",
-        stderr(&out)
-    );
-    assert!(!svg.exists());
-    let report = dir.path().join("report");
-    let out = jump_chart(&["report", "--runs", m, "-o", report.to_str().unwrap()]);
-    assert!(!out.status.success());
-    assert!(
-        stderr(&out).contains("nosuch: --runs: no such folder"),
-        "{}",
-        stderr(&out)
-    );
-    assert!(!report.exists());
+    for (command, out) in [
+        ("regime", dir.path().join("regime.svg")),
+        ("report", dir.path().join("report")),
+    ] {
+        let out_arg = out.to_str().unwrap();
+        let result = jump_chart(&[command, "--runs", missing.to_str().unwrap(), "-o", out_arg]);
+        assert!(!result.status.success(), "{command}");
+        let err = stderr(&result);
+        assert!(err.contains("nosuch: --runs: no such folder"), "{command}: {err}");
+        assert!(!out.exists(), "{command}");
+    }
 }
 
 #[test]

@@ -595,10 +595,17 @@ fn blame(text: &str, file: &str, base: toml::Table, overrides: &[String], e: &to
         }
         if let Err(here) = toml::Value::Table(table.clone()).try_into::<Case>() {
             if here.message() == e.message() {
+                // A key without its section is an unknown top-level field.
+                let key = arg.split_once('=').map_or(arg.as_str(), |(k, _)| k.trim());
+                let hint = if key.contains('.') {
+                    String::new()
+                } else {
+                    format!("`{key}` needs its section, section.key=value (e.g. particles.spacing): ")
+                };
                 return CaseError::Override {
                     file: file.into(),
                     arg: arg.clone(),
-                    reason: one_line(&here),
+                    reason: format!("{hint}{}", one_line(&here)),
                 };
             }
         }
@@ -620,15 +627,7 @@ fn one_line(e: &toml::de::Error) -> String {
 /// a `key = value` line; just the message when the error has no span.
 fn located(text: &str, file: &str, e: &toml::de::Error) -> CaseError {
     let msg = one_line(e);
-    let Some(span) = e.span() else {
-        return CaseError::Parse {
-            file: file.into(),
-            at: String::new(),
-            reason: msg,
-        };
-    };
-    let start = span.start.min(text.len());
-    let Some(before) = text.get(..start) else {
+    let Some(before) = e.span().and_then(|span| text.get(..span.start.min(text.len()))) else {
         return CaseError::Parse {
             file: file.into(),
             at: String::new(),
@@ -672,26 +671,6 @@ fn apply_override(table: &mut toml::Table, file: &str, arg: &str) -> Result<(), 
     let path: Vec<&str> = key.trim().split('.').collect();
     if path.iter().any(|p| p.is_empty()) {
         return Err(err("empty key component"));
-    }
-    if let [key] = path[..] {
-        // The case's own keys, and whole sections given as inline tables.
-        const TOP: [&str; 10] = [
-            "name",
-            "description",
-            "time",
-            "output",
-            "particles",
-            "fluid",
-            "numerics",
-            "scene",
-            "turbulence",
-            "validation",
-        ];
-        if !TOP.contains(&key) {
-            return Err(err(&format!(
-                "`{key}` needs its section, section.key=value (e.g. particles.spacing; cases/README.md lists every key)"
-            )));
-        }
     }
     // A value is TOML if it parses as one, otherwise a bare string.
     let value = format!("v = {raw}")

@@ -332,9 +332,7 @@ pub fn merge_summary(old: Vec<SummaryRow>, new: Vec<SummaryRow>) -> Vec<SummaryR
     let rank = |c: &str| cases.iter().position(|x| x == c).unwrap_or(usize::MAX);
     // A stable sort keeps each rung's metrics in the order they were scored.
     rows.sort_by(|a, b| rank(&a.case).cmp(&rank(&b.case)).then(b.spacing.total_cmp(&a.spacing)));
-    for r in &mut rows {
-        r.order = None;
-    }
+    // Every row's order is set again, the kept ones' too.
     observed_orders(&mut rows);
     rows
 }
