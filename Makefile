@@ -164,7 +164,8 @@ paper-analysis: $(PAPER_FIGURES)
 
 # The study's figures and the report, from the cases' kept inputs in $(DATA)
 # (whatever the cases produced so far). Fig. 9 needs T1 and T1b; the
-# resolution figure takes the spacings that ran. A comparison that cannot
+# resolution figures (spectra; error against cost) take the spacings that ran
+# (the second needs two of them). A comparison that cannot
 # be drawn (a short run without the 26 cm station, say) is named and left
 # out; the report is written all the same.
 paper-report: | build
@@ -178,6 +179,8 @@ paper-report: | build
 	  set -- "$$@" --label "spacing $${dx:-?} m" $(DATA)/$$c/spectra.parquet; done; \
 	if [ $$# -gt 2 ]; then $(RELEASE)/jump-chart compare "$$@" --signal eta_up -o $(PAPER)/resolution_eta_up.svg || \
 	  echo "$(PAPER)/resolution_eta_up.svg: not drawn (above)"; fi
+	$(RELEASE)/jump-chart resolution --runs $(DATA) -o $(PAPER)/resolution_error_vs_cost.svg || \
+	  echo "$(PAPER)/resolution_error_vs_cost.svg: not drawn (above)"
 	$(RELEASE)/jump-chart report --runs $(DATA) --validation reports/validation/summary.csv -o $(PAPER)
 
 # Keep every intermediate file of the chain (make would delete them otherwise).

@@ -7,6 +7,7 @@
 //! | figure family | module | input | paper |
 //! |---|---|---|---|
 //! | error against wall time | [`validation_figure`] | `reports/validation/summary.csv` | - |
+//! | the resolution study's error against cost | [`resolution`] | `run.json`, `stats.parquet` of T1-dx015, T1, T1-dx005 | Figs 5, 6 |
 //! | regime chart | [`regime`] | Table 1 ([`paper`]) + `runs/<case>/probes.parquet` | Fig. 15 |
 //! | time series | [`series`] | `probes.parquet` | Figs 16, 18, 20-23 |
 //! | spectra, r against d | [`spectra`] | `spectra.parquet`, `stats.parquet` | Figs 13-14, 17, 19, 24-25 |
@@ -32,6 +33,7 @@
 // Figures, one module per family.
 pub mod compare;
 pub mod regime;
+pub mod resolution;
 pub mod series;
 pub mod snapshots;
 pub mod spectra;

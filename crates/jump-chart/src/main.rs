@@ -85,6 +85,19 @@ enum Command {
         #[arg(long = "d", value_name = "METRES", value_delimiter = ',')]
         stations: Option<Vec<f64>>,
     },
+    /// The resolution study (T1-dx015, T1, T1-dx005 under RUNS): each run's
+    /// relative error in the face load (against T1's momentum balance) and
+    /// the tailwater depth (against Table 1's yt), against its cost (fluid
+    /// particles x steps; each point labelled with its wall time). Prints
+    /// the points. Refused with fewer than two of the three runs.
+    Resolution {
+        /// The runs folder (RUNS/<case>/run.json and stats.parquet).
+        #[arg(long, value_name = "DIR", default_value = "runs")]
+        runs: PathBuf,
+        /// Output SVG.
+        #[arg(short, long, value_name = "OUT.svg")]
+        out: PathBuf,
+    },
     /// Spectra of several runs overlaid, one signal at one station, 0-2 Hz
     /// (Fig. 9: T1a against T1b at 26 cm; the resolution study).
     Compare {
@@ -172,6 +185,33 @@ fn real_main(command: Command) -> Result<()> {
             let names: Vec<&str> = jump_chart::paper::TESTS.iter().map(|t| t.name).collect();
             let simulated = jump_chart::runs::simulated_types(&runs, &names)?;
             let svg = jump_chart::regime::regime_svg(&jump_chart::regime::chart_tests(&simulated))?;
+            wrote(jump_chart::svg::write_svg(&out, &svg)?);
+        }
+        Command::Resolution { runs, out } => {
+            if !runs.is_dir() {
+                bail!("{}: --runs: no such folder", runs.display());
+            }
+            let (svg, points) = jump_chart::resolution::resolution_figure(&runs)?;
+            if points.len() < 2 {
+                bail!(
+                    "{}: {} of {} have a run.json with spacing, fluid_particles and steps: a resolution study needs two",
+                    runs.display(),
+                    points.len(),
+                    jump_chart::resolution::RESOLUTION_CASES.join(", ")
+                );
+            }
+            for p in &points {
+                let pct = |e: Option<f64>| e.map_or_else(|| "n/a".to_string(), |e| format!("{:.2} %", 100.0 * e));
+                eprintln!(
+                    "{}: spacing {} m, cost {:.3e} particle-steps, wall {:.0} s; face load error {}, tailwater error {}",
+                    p.case,
+                    p.spacing,
+                    p.cost,
+                    p.wall_s,
+                    pct(p.errors[0]),
+                    pct(p.errors[1])
+                );
+            }
             wrote(jump_chart::svg::write_svg(&out, &svg)?);
         }
         Command::Series {

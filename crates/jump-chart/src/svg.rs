@@ -141,6 +141,60 @@ pub fn line_panel(area: &Area, axes: &Axes, lines: &[Line]) -> DrawResult {
     Ok(())
 }
 
+/// One named line of a log-log panel, each point with a text beside it.
+pub struct MarkedLine {
+    pub label: String,
+    pub points: Vec<(f64, f64, String)>,
+}
+
+/// Draws `lines` on log-log axes with a marker and its text at every point
+/// and a legend: the error-against-cost figures. Points that a log axis
+/// cannot place (zero, negative, not finite) are left out; with none left
+/// the axes span 1e-1..1e1 and 1e-3..1.
+pub fn log_log_panel(area: &Area, x_desc: &str, y_desc: &str, lines: &[MarkedLine]) -> DrawResult {
+    let placed = |p: &&(f64, f64, String)| p.0 > 0.0 && p.1 > 0.0 && p.0.is_finite() && p.1.is_finite();
+    let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, 0.0f64, f64::INFINITY, 0.0f64);
+    for (x, y, _) in lines.iter().flat_map(|l| l.points.iter().filter(placed)) {
+        (x0, x1, y0, y1) = (x0.min(*x), x1.max(*x), y0.min(*y), y1.max(*y));
+    }
+    if x1 == 0.0 {
+        (x0, x1, y0, y1) = (0.1, 10.0, 1e-3, 1.0);
+    }
+    // Room on the right for the last point's text.
+    let mut chart = ChartBuilder::on(area)
+        .margin(14)
+        .x_label_area_size(48)
+        .y_label_area_size(70)
+        .build_cartesian_2d((x0 / 2.0..x1 * 3.0).log_scale(), (y0 / 2.0..y1 * 2.0).log_scale())?;
+    chart
+        .configure_mesh()
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .x_label_formatter(&|v| short_number(*v))
+        .y_label_formatter(&|v| format!("{v:.0e}"))
+        .draw()?;
+    for (k, line) in lines.iter().enumerate() {
+        let colour = COLOURS[k % COLOURS.len()];
+        let mut pts: Vec<&(f64, f64, String)> = line.points.iter().filter(placed).collect();
+        pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+        chart
+            .draw_series(LineSeries::new(pts.iter().map(|p| (p.0, p.1)), colour.stroke_width(2)))?
+            .label(line.label.clone())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], colour.stroke_width(2)));
+        chart.draw_series(pts.iter().map(|p| Circle::new((p.0, p.1), 4, colour.filled())))?;
+        chart.draw_series(
+            pts.iter()
+                .map(|p| Text::new(p.2.clone(), (p.0, p.1), ("sans-serif", 12).into_font())),
+        )?;
+    }
+    chart
+        .configure_series_labels()
+        .border_style(BLACK)
+        .background_style(WHITE.mix(0.8))
+        .draw()?;
+    Ok(())
+}
+
 /// The points of a line as drawn on `columns` pixel columns: unchanged when
 /// there are at most four per column, else, per column of equal x-width,
 /// the first, lowest, highest and last point in x order (M4 decimation).

@@ -82,6 +82,7 @@ fn every_subcommand_has_help() {
         "series",
         "spectra",
         "compare",
+        "resolution",
         "snapshots",
         "report",
     ] {
@@ -120,6 +121,7 @@ fn a_runs_folder_that_does_not_exist_is_refused() {
     let missing = dir.path().join("nosuch");
     for (command, out) in [
         ("regime", dir.path().join("regime.svg")),
+        ("resolution", dir.path().join("resolution.svg")),
         ("report", dir.path().join("report")),
     ] {
         let out_arg = out.to_str().unwrap();
@@ -369,4 +371,34 @@ fn report_succeeds_with_no_runs_at_all() {
     assert!(csv.contains("jump type,T4,A-jump,not run\n"), "{csv}");
     let md = std::fs::read_to_string(out_dir.join("REPORT.md")).unwrap();
     assert!(md.contains("| A2/A1 eta_up | T1 | 0.105 | not run |"), "{md}");
+}
+
+/// One spacing is not a resolution study: refused in one line naming the
+/// folder and the cases, and no figure is written.
+#[test]
+fn resolution_needs_two_spacings() {
+    let dir = tempfile::tempdir().unwrap();
+    let runs = dir.path().join("runs");
+    std::fs::create_dir_all(runs.join("T1")).unwrap();
+    std::fs::write(
+        runs.join("T1/run.json"),
+        r#"{"case":"T1","spacing":0.01,"fluid_particles":2500.0,"steps":600000,"wall_s":1000.0}"#,
+    )
+    .unwrap();
+    let out_svg = dir.path().join("res.svg");
+    let out = jump_chart(&[
+        "resolution",
+        "--runs",
+        runs.to_str().unwrap(),
+        "-o",
+        out_svg.to_str().unwrap(),
+    ]);
+    assert!(!out.status.success());
+    let err = stderr(&out);
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(
+        err.contains("1 of T1-dx015, T1, T1-dx005 have a run.json") && err.contains("needs two"),
+        "{err}"
+    );
+    assert!(!out_svg.exists());
 }
