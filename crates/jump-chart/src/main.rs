@@ -191,7 +191,7 @@ fn real_main(command: Command) -> Result<()> {
             if !runs.is_dir() {
                 bail!("{}: --runs: no such folder", runs.display());
             }
-            let (svg, points) = jump_chart::resolution::resolution_figure(&runs)?;
+            let points = jump_chart::resolution::load_points(&runs)?;
             if points.len() < 2 {
                 bail!(
                     "{}: {} of {} have a run.json with spacing, fluid_particles and steps: a resolution study needs two",
@@ -212,6 +212,7 @@ fn real_main(command: Command) -> Result<()> {
                     pct(p.errors[1])
                 );
             }
+            let svg = jump_chart::resolution::error_against_cost_svg(&points)?;
             wrote(jump_chart::svg::write_svg(&out, &svg)?);
         }
         Command::Series {

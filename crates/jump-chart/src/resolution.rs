@@ -96,15 +96,14 @@ pub fn error_against_cost_svg(points: &[ResolutionPoint]) -> Result<String> {
     })
 }
 
-/// Reads the study's cases from `runs` and returns the figure's SVG text
-/// and its points (none when no case has a run.json).
-pub fn resolution_figure(runs: &Path) -> Result<(String, Vec<ResolutionPoint>)> {
+/// The points of the study's cases found under `runs` (none when no case
+/// has a run.json).
+pub fn load_points(runs: &Path) -> Result<Vec<ResolutionPoint>> {
     let cases: Vec<CaseData> = RESOLUTION_CASES
         .iter()
         .map(|c| load_case(runs, c))
         .collect::<Result<_>>()?;
-    let points = resolution_points(&cases);
-    Ok((error_against_cost_svg(&points)?, points))
+    Ok(resolution_points(&cases))
 }
 
 #[cfg(test)]
@@ -141,7 +140,8 @@ mod tests {
         assert!((needed - 1.67).abs() < 0.005, "{needed}");
         case(runs, "T1", 0.01, 2500.0, 600_000, needed * 0.9, 0.1663 * 1.02);
         case(runs, "T1-dx005", 0.005, 10_000.0, 1_200_000, needed * 1.05, 0.1663);
-        let (svg, points) = resolution_figure(runs).unwrap();
+        let points = load_points(runs).unwrap();
+        let svg = error_against_cost_svg(&points).unwrap();
         assert_eq!(points.len(), 2);
         let (coarse, fine) = (&points[0], &points[1]);
         assert_eq!((coarse.case.as_str(), fine.case.as_str()), ("T1", "T1-dx005"));
@@ -160,9 +160,12 @@ mod tests {
     #[test]
     fn no_runs_give_an_empty_but_labelled_figure() {
         let dir = tempfile::tempdir().unwrap();
-        let (svg, points) = resolution_figure(dir.path()).unwrap();
+        let points = load_points(dir.path()).unwrap();
         assert!(points.is_empty());
+        let svg = error_against_cost_svg(&points).unwrap();
         assert!(svg.contains("relative error [-]"));
         assert_eq!(svg.matches("<circle").count(), 0);
+        // No legend entry for a metric without a point.
+        assert!(!svg.contains(METRICS[0]), "{svg}");
     }
 }

@@ -149,8 +149,9 @@ pub struct MarkedLine {
 
 /// Draws `lines` on log-log axes with a marker and its text at every point
 /// and a legend: the error-against-cost figures. Points that a log axis
-/// cannot place (zero, negative, not finite) are left out; with none left
-/// the axes span 1e-1..1e1 and 1e-3..1.
+/// cannot place (zero, negative, not finite) are left out, and a line left
+/// with none has no legend entry either (a metric that is 0 at every
+/// spacing); with no point at all the axes span 1e-1..1e1 and 1e-3..1.
 pub fn log_log_panel(area: &Area, x_desc: &str, y_desc: &str, lines: &[MarkedLine]) -> DrawResult {
     let placed = |p: &&(f64, f64, String)| p.0 > 0.0 && p.1 > 0.0 && p.0.is_finite() && p.1.is_finite();
     let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, 0.0f64, f64::INFINITY, 0.0f64);
@@ -173,7 +174,8 @@ pub fn log_log_panel(area: &Area, x_desc: &str, y_desc: &str, lines: &[MarkedLin
         .x_label_formatter(&|v| short_number(*v))
         .y_label_formatter(&|v| format!("{v:.0e}"))
         .draw()?;
-    for (k, line) in lines.iter().enumerate() {
+    let drawn = lines.iter().filter(|l| l.points.iter().any(|p| placed(&p)));
+    for (k, line) in drawn.enumerate() {
         let colour = COLOURS[k % COLOURS.len()];
         let mut pts: Vec<&(f64, f64, String)> = line.points.iter().filter(placed).collect();
         pts.sort_by(|a, b| a.0.total_cmp(&b.0));

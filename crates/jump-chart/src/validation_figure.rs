@@ -72,6 +72,7 @@ mod tests {
             row(0.02, 1.0, 0.1, "a"),
             row(0.01, 4.0, 0.03, "a"),
             row(0.01, 4.0, 0.05, "b"),
+            row(0.01, 4.0, 0.0, "toe outside"),
         ];
         let svg = error_against_wall_time("tank", &rows).unwrap();
         assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
@@ -81,6 +82,8 @@ mod tests {
                 && svg.contains("relative error [-] (a metric named with [unit]: its value)")
         );
         assert_eq!(svg.matches("<circle").count(), 3);
+        // A metric that is 0 everywhere has no point on a log axis, and no legend entry.
+        assert!(!svg.contains("toe outside"), "{svg}");
         // Balanced tags: every opened element is closed.
         let opened = svg.matches("<text").count();
         assert_eq!(opened, svg.matches("</text>").count());
