@@ -109,7 +109,7 @@ impl OpenBoundaries {
             created: self.created,
             removed: self.removed,
             outflow_head: self.outflow.map(|o| (o.depth, o.velocity)),
-            tailgate: (self.tailgate.filtered, self.tailgate.last_time),
+            tailgate: self.tailgate,
         }
     }
 
@@ -123,8 +123,7 @@ impl OpenBoundaries {
             out.depth = depth;
             out.velocity = velocity;
         }
-        self.tailgate.filtered = s.tailgate.0;
-        self.tailgate.last_time = s.tailgate.1;
+        self.tailgate = s.tailgate;
     }
 
     /// The outflow buffer's current head [m] (None: no outflow).

@@ -120,6 +120,10 @@ pub struct TailgateState {
     pub filtered: Option<Real>,
     /// Time of the last update [s].
     pub last_time: Real,
+    /// Time the controller engaged [s]: for one filter time from then the
+    /// filtered depth is the running mean of the readings (see
+    /// [`Tailgate::update`]).
+    pub engaged_at: Real,
 }
 
 impl Tailgate {
@@ -149,13 +153,28 @@ impl Tailgate {
             None => {
                 if surface >= Self::ENGAGE * target && self.ramp.is_none_or(|r| time >= r.time) {
                     state.filtered = Some(measured);
+                    state.engaged_at = time;
                 } else if self.ramp.is_some() {
                     out.depth = self.head_at(time);
                     out.velocity = self.discharge / out.depth;
                 }
                 return;
             }
-            Some(f) => f + (measured - f) * (dt / self.filter_time).min(1.0),
+            // The filter's memory grows from the engagement to `filter_time`:
+            // at first the running mean of the readings since engagement
+            // (each weighed by its time step), then the exponential
+            // low-pass. Started from the one reading at which it engaged,
+            // the filter kept that reading's error for a filter time, and
+            // that reading is biased: the surface first reaches the target
+            // when the acoustic mode of a channel started full lifts the
+            // column, i.e. at its pressure minimum. On T6 at 0.0025 m it read
+            // a momentum depth of 0.08 m for yt = 0.161 m, and the head
+            // wound up to 0.175 m by 3 s (session 35).
+            Some(f) => {
+                let memory = (time - state.engaged_at).min(self.filter_time);
+                let weight = if memory > 0.0 { (dt / memory).min(1.0) } else { 0.0 };
+                f + (measured - f) * weight
+            }
         };
         state.filtered = Some(filtered);
         let head = match self.gain {
@@ -570,5 +589,39 @@ mod tests {
         // The head never leaves its range.
         g.update(&mut state, &mut out, 1.0, 1.0, 1000.0);
         assert!((out.depth - 0.16 / Tailgate::RANGE).abs() < 1e-12);
+    }
+
+    /// A channel started full engages its gate when the acoustic mode first
+    /// lifts the surface to yt, at the mode's pressure minimum, where the
+    /// momentum depth reads about the critical depth (T6 at 0.0025 m: 0.08 m
+    /// for 0.161 m). The filter must not keep that one reading: with the
+    /// readings at the target from then on, the head stays within 0.1 mm of
+    /// yt (a filter started from the reading wound it up by 14 mm in 2 s).
+    /// Readings that swing either side of the target, as the acoustic mode
+    /// makes them, average to it.
+    #[test]
+    fn the_reading_at_engagement_does_not_wind_the_head_up() {
+        let g = gate();
+        let dt = 1e-4;
+        let mut out = gated_buffer(g, 0.16, 0.4);
+        let mut state = TailgateState::default();
+        g.update(&mut state, &mut out, 0.08, 0.1601, 0.0);
+        assert_eq!(state.filtered, Some(0.08));
+        for k in 1..=20_000 {
+            g.update(&mut state, &mut out, 0.16, 0.16, k as Real * dt);
+        }
+        assert!((out.depth - 0.16).abs() < 1e-4, "head {}", out.depth);
+        // The same start with a swinging reading (period 0.02 s, +-0.015 m).
+        let mut out = gated_buffer(g, 0.16, 0.4);
+        let mut state = TailgateState::default();
+        g.update(&mut state, &mut out, 0.08, 0.1601, 0.0);
+        for k in 1..=20_000 {
+            let t = k as Real * dt;
+            let reading = 0.16 + 0.015 * (2.0 * std::f64::consts::PI * t / 0.02).sin();
+            g.update(&mut state, &mut out, reading, reading, t);
+        }
+        assert!((out.depth - 0.16).abs() < 1e-4, "head {}", out.depth);
+        let f = state.filtered.unwrap();
+        assert!((f - 0.16).abs() < 2e-3, "filtered {f}");
     }
 }

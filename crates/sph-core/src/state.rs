@@ -9,6 +9,7 @@
 //! [`Simulation::new_epoch`]: crate::Simulation::new_epoch
 
 use crate::math::Real;
+use crate::outflow::TailgateState;
 use crate::particles::{Kind, Particles};
 use crate::solver::StepStats;
 
@@ -38,8 +39,8 @@ pub struct OpenState {
     pub removed: u64,
     /// Outflow head and velocity [m], [m/s] (they move under a tailgate).
     pub outflow_head: Option<(Real, Real)>,
-    /// Tailgate filter: filtered depth [m] and time of the last update [s].
-    pub tailgate: (Option<Real>, Real),
+    /// The tailgate's controller.
+    pub tailgate: TailgateState,
 }
 
 impl Kind {

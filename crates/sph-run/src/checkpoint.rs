@@ -1,7 +1,7 @@
 //! `DIR/checkpoint.bin`: everything a run needs to carry on from its last
 //! checkpoint and end with the same bytes as a run never stopped.
 //!
-//! Format: the magic `SPHCKPT2`, then little-endian fields (vectors with a
+//! Format: the magic `SPHCKPT6`, then little-endian fields (vectors with a
 //! u64 length first), then an FNV-1a 64 checksum of all bytes before it, so
 //! a truncated or damaged file is refused, never half read. Written
 //! atomically (temporary name, then rename).
@@ -9,12 +9,14 @@
 use std::path::Path;
 
 use anyhow::{bail, Context, Result};
-use sph_core::{Kind, OpenState, ParticleInit, Particles, SolverState, StepStats, Vec2};
+use sph_core::{Kind, OpenState, ParticleInit, Particles, Real, SolverState, StepStats, TailgateState, Vec2};
 
-const MAGIC: &[u8; 8] = b"SPHCKPT5";
-/// The previous formats, still read: version 4 without `first_frame` (read
-/// as 0), version 3 also without `started_from` (read as None), version 2
+const MAGIC: &[u8; 8] = b"SPHCKPT6";
+/// The previous formats, still read: version 5 without the tailgate's
+/// engagement time (read as long ago: the filter's memory is full), version
+/// 4 also without `first_frame` (read as 0), version 3 also without `started_from` (read as None), version 2
 /// also without `max_density_deviation` (read as 0).
+const MAGIC_V5: &[u8; 8] = b"SPHCKPT5";
 const MAGIC_V4: &[u8; 8] = b"SPHCKPT4";
 const MAGIC_V3: &[u8; 8] = b"SPHCKPT3";
 const MAGIC_V2: &[u8; 8] = b"SPHCKPT2";
@@ -222,8 +224,9 @@ impl RunCheckpoint {
         o.u64(op.removed);
         o.opt(op.outflow_head.map(|h| h.0));
         o.opt(op.outflow_head.map(|h| h.1));
-        o.opt(op.tailgate.0);
-        o.f64(op.tailgate.1);
+        o.opt(op.tailgate.filtered);
+        o.f64(op.tailgate.last_time);
+        o.f64(op.tailgate.engaged_at);
         let sum = digest(&o.0);
         o.u64(sum);
         o.0
@@ -235,7 +238,8 @@ impl RunCheckpoint {
             bail!("not a checkpoint (too short)");
         }
         let version = match &bytes[..8] {
-            m if m == MAGIC => 5,
+            m if m == MAGIC => 6,
+            m if m == MAGIC_V5 => 5,
             m if m == MAGIC_V4 => 4,
             m if m == MAGIC_V3 => 3,
             m if m == MAGIC_V2 => 2,
@@ -256,7 +260,7 @@ impl RunCheckpoint {
         let heads = i.f64s()?;
         let outflow_head = heads.chunks(2).map(|c| (c[0], c[1])).collect();
         let started_from = match version {
-            5 if i.u64()? == 1 => {
+            5.. if i.u64()? == 1 => {
                 let n = i.len()?;
                 Some(String::from_utf8(i.take(n)?.to_vec()).context("started_from: not UTF-8")?)
             }
@@ -305,6 +309,7 @@ impl RunCheckpoint {
         let head_velocity = i.opt()?;
         let filtered = i.opt()?;
         let last_time = i.f64()?;
+        let engaged_at = if version >= 6 { i.f64()? } else { Real::NEG_INFINITY };
         if i.at != body.len() {
             bail!("trailing bytes");
         }
@@ -330,7 +335,11 @@ impl RunCheckpoint {
                     created,
                     removed,
                     outflow_head: head.zip(head_velocity),
-                    tailgate: (filtered, last_time),
+                    tailgate: TailgateState {
+                        filtered,
+                        last_time,
+                        engaged_at,
+                    },
                 },
             },
         })
@@ -415,7 +424,11 @@ mod tests {
                     created: 5,
                     removed: 4,
                     outflow_head: Some((0.16, 0.4)),
-                    tailgate: (Some(0.159), 0.6),
+                    tailgate: TailgateState {
+                        filtered: Some(0.159),
+                        last_time: 0.6,
+                        engaged_at: 0.25,
+                    },
                 },
             },
         }
@@ -432,17 +445,21 @@ mod tests {
         assert_eq!(RunCheckpoint::decode(&plain.encode()).unwrap(), plain);
     }
 
-    /// Version-3 files (the study's runs of session 14 write them) and
-    /// version-4 ones (session 17's first branches) read as the same
-    /// checkpoint without the fields they lack.
+    /// Version-3 files (the study's runs of session 14 write them),
+    /// version-4 ones (session 17's first branches) and version-5 ones
+    /// (sessions 18-34) read as the same checkpoint without the fields they
+    /// lack.
     #[test]
     fn older_versions_are_read() {
-        let c = RunCheckpoint {
+        let mut c = RunCheckpoint {
             started_from: None,
             first_frame: 0,
             ..sample()
         };
-        let v5 = c.encode();
+        c.solver.open.tailgate.engaged_at = Real::NEG_INFINITY;
+        let v6 = c.encode();
+        // v5 lacks the engagement time, the last field before the checksum.
+        let v5 = [&v6[..v6.len() - 16], &v6[v6.len() - 8..]].concat();
         // After the heads: v5 has the flag 0 and first_frame 0 (two u64),
         // v4 a single 0 (no started_from), v3 nothing.
         let at = 8 + 8 * 9 + 8 * (1 + 2 * c.outflow_head.len());
@@ -453,6 +470,7 @@ mod tests {
             b.extend_from_slice(&sum.to_le_bytes());
             b
         };
+        assert_eq!(RunCheckpoint::decode(&with(MAGIC_V5, &[0u8; 16])).unwrap(), c);
         assert_eq!(RunCheckpoint::decode(&with(MAGIC_V3, &[])).unwrap(), c);
         assert_eq!(RunCheckpoint::decode(&with(MAGIC_V4, &[0u8; 8])).unwrap(), c);
         let text = "runs/T1 at t = 0.5 s";
