@@ -167,9 +167,9 @@ impl Tailgate {
             // the filter kept that reading's error for a filter time, and
             // that reading is biased: the surface first reaches the target
             // when the acoustic mode of a channel started full lifts the
-            // column, i.e. at its pressure minimum. On T6 at 0.0025 m it read
-            // a momentum depth of 0.08 m for yt = 0.161 m, and the head
-            // wound up to 0.175 m by 3 s (session 35).
+            // column, i.e. at its pressure minimum. On T6 at 0.0025 m the
+            // head wound up to 0.175 m by 3 s for yt = 0.161 m, at the rate
+            // of a filter started from about 0.08 m (session 35).
             Some(f) => {
                 let memory = (time - state.engaged_at).min(self.filter_time);
                 let weight = if memory > 0.0 { (dt / memory).min(1.0) } else { 0.0 };
@@ -593,10 +593,11 @@ mod tests {
 
     /// A channel started full engages its gate when the acoustic mode first
     /// lifts the surface to yt, at the mode's pressure minimum, where the
-    /// momentum depth reads about the critical depth (T6 at 0.0025 m: 0.08 m
-    /// for 0.161 m). The filter must not keep that one reading: with the
-    /// readings at the target from then on, the head stays within 0.1 mm of
-    /// yt (a filter started from the reading wound it up by 14 mm in 2 s).
+    /// momentum depth reads far below yt (T6 at 0.0025 m: about 0.08 m for
+    /// 0.161 m, from the head's rise). The filter must not keep that one
+    /// reading: with the readings at the target from then on, the head stays
+    /// within 0.1 mm of yt (a filter started from the reading wound it up by
+    /// 14 mm in 2 s).
     /// Readings that swing either side of the target, as the acoustic mode
     /// makes them, average to it.
     #[test]

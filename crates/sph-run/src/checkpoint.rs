@@ -14,8 +14,9 @@ use sph_core::{Kind, OpenState, ParticleInit, Particles, Real, SolverState, Step
 const MAGIC: &[u8; 8] = b"SPHCKPT6";
 /// The previous formats, still read: version 5 without the tailgate's
 /// engagement time (read as long ago: the filter's memory is full), version
-/// 4 also without `first_frame` (read as 0), version 3 also without `started_from` (read as None), version 2
-/// also without `max_density_deviation` (read as 0).
+/// 4 also without `first_frame` (read as 0), version 3 also without
+/// `started_from` (read as None), version 2 also without
+/// `max_density_deviation` (read as 0).
 const MAGIC_V5: &[u8; 8] = b"SPHCKPT5";
 const MAGIC_V4: &[u8; 8] = b"SPHCKPT4";
 const MAGIC_V3: &[u8; 8] = b"SPHCKPT3";
