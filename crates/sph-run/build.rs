@@ -1,6 +1,27 @@
-// Bake the git revision into the binary for run.json and the Parquet
-// metadata, with "-dirty" when the solver's sources differ from it (a run
-// of an uncommitted build must not pass for one of the commit).
+// Bake two identities of the build into the binary:
+// - SPH_GIT_REVISION, the git revision, with "-dirty" when the solver's
+//   sources differ from it (run.json and the Parquet metadata: a run of an
+//   uncommitted build must not pass for one of the commit);
+// - SPH_SOLVER_SOURCE, a digest of the files that decide what a run
+//   computes (the solver's and the runner's sources, their manifests, the
+//   lock file, the build flags), so that a resumed run tells a build of
+//   other solver sources from a later commit that changed only documents,
+//   reports or tools.
+use std::path::{Path, PathBuf};
+
+/// What a run's numbers depend on, relative to the workspace root. The
+/// other binaries of sph-run (`src/bin`: bench, validate, stability) do not
+/// run a case's steps differently and are left out.
+const SOLVER_DIRS: [&str; 2] = ["crates/sph-core/src", "crates/sph-run/src"];
+const SOLVER_FILES: [&str; 5] = [
+    "crates/sph-core/Cargo.toml",
+    "crates/sph-run/Cargo.toml",
+    "Cargo.toml",
+    "Cargo.lock",
+    ".cargo/config.toml",
+];
+const SKIPPED_DIR: &str = "crates/sph-run/src/bin";
+
 fn main() {
     let git = |args: &[&str]| {
         std::process::Command::new("git")
@@ -23,7 +44,56 @@ fn main() {
     .is_some_and(|s| !s.is_empty());
     let suffix = if dirty { "-dirty" } else { "" };
     println!("cargo:rustc-env=SPH_GIT_REVISION={rev}{suffix}");
+
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    println!("cargo:rustc-env=SPH_SOLVER_SOURCE={:016x}", solver_digest(&root));
+
     println!("cargo:rerun-if-changed=../../.git/HEAD");
     println!("cargo:rerun-if-changed=../../.git/refs/heads");
     println!("cargo:rerun-if-changed=../../crates");
+    for f in &SOLVER_FILES[2..] {
+        println!("cargo:rerun-if-changed=../../{f}");
+    }
+}
+
+/// FNV-1a 64 over each file's path (relative to `root`, '/'-separated) and
+/// bytes, in path order; a missing file counts as empty.
+fn solver_digest(root: &Path) -> u64 {
+    let mut files: Vec<PathBuf> = SOLVER_FILES.iter().map(PathBuf::from).collect();
+    for dir in SOLVER_DIRS {
+        collect(root, Path::new(dir), &mut files);
+    }
+    files.sort();
+    let mut h = 0xcbf2_9ce4_8422_2325u64;
+    let mut eat = |bytes: &[u8]| {
+        for &b in bytes {
+            h = (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    };
+    for f in &files {
+        let name = f.to_string_lossy().replace('\\', "/");
+        eat(name.as_bytes());
+        eat(&[0]);
+        eat(&std::fs::read(root.join(f)).unwrap_or_default());
+        eat(&[0]);
+    }
+    h
+}
+
+/// The files under `root/dir`, recursively, as paths relative to `root`.
+fn collect(root: &Path, dir: &Path, out: &mut Vec<PathBuf>) {
+    if dir == Path::new(SKIPPED_DIR) {
+        return;
+    }
+    let Ok(entries) = std::fs::read_dir(root.join(dir)) else {
+        return;
+    };
+    for e in entries.flatten() {
+        let rel = dir.join(e.file_name());
+        match e.file_type() {
+            Ok(t) if t.is_dir() => collect(root, &rel, out),
+            Ok(t) if t.is_file() => out.push(rel),
+            _ => {}
+        }
+    }
 }

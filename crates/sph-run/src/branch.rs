@@ -14,7 +14,7 @@
 //! channel or carry another mass; a k-epsilon branch needs a source that
 //! carried k and epsilon; the branch must end after it starts. A branch of
 //! the same case as its source continues it exactly as `--resume` would
-//! (test `tests/branch.rs`).
+//! (test `tests/suite/branch.rs`).
 
 use std::fs::File;
 use std::path::{Path, PathBuf};

@@ -33,8 +33,9 @@ pub const FINAL: &str = "final_state.bin";
 pub struct RunCheckpoint {
     /// Digest of the case text (a resumed run must run the same case).
     pub case_digest: u64,
-    /// Digest of the git revision of the build that wrote it (a resumed run
-    /// of another build is allowed, with a warning).
+    /// Digest of the solver sources of the build that wrote it
+    /// (`runner::SOLVER_SOURCE`; before session 38, of its git revision): a
+    /// resumed run of a build of other sources is allowed, with a warning.
     pub build_digest: u64,
     /// Index of the last frame written.
     pub frame: u64,

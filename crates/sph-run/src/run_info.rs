@@ -71,6 +71,9 @@ pub struct RunInfo {
     pub version: String,
     /// Git revision of the build.
     pub git_revision: String,
+    /// Digest of the build's solver sources (`runner::SOLVER_SOURCE`): runs
+    /// with the same digest were stepped by the same solver.
+    pub solver_source: String,
     /// The processor the run ran on (`host::cpu_description`): wall times
     /// from two CPUs are not comparable.
     pub cpu: String,

@@ -82,6 +82,12 @@ pub enum RunOutcome {
 /// Git revision baked in at build time.
 pub const GIT_REVISION: &str = env!("SPH_GIT_REVISION");
 
+/// Digest of the files that decide what a run computes (the solver's and
+/// the runner's sources, manifests, lock file, build flags; `build.rs`),
+/// baked in at build time: two builds with the same digest step a case the
+/// same way whatever their commits.
+pub const SOLVER_SOURCE: &str = env!("SPH_SOLVER_SOURCE");
+
 /// Run `case` with `opts`.
 pub fn run_case(case: &Case, opts: &RunOptions) -> Result<RunOutcome> {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(opts.threads).build()?;
@@ -108,9 +114,12 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
                 opts.out.join(crate::checkpoint::FILE).display()
             );
         }
-        if c.build_digest != digest(GIT_REVISION.as_bytes()) {
+        // Checkpoints of builds before the solver-source digest carry the
+        // revision's digest instead.
+        let same_build = [SOLVER_SOURCE, GIT_REVISION].map(|s| digest(s.as_bytes()));
+        if !same_build.contains(&c.build_digest) {
             tracing::warn!(
-                "{}: the checkpoint was written by another build than {GIT_REVISION}; the continued run mixes the two",
+                "{}: the checkpoint was written by a build of other solver sources than this one ({GIT_REVISION}, solver source {SOLVER_SOURCE}); the continued run mixes the two",
                 opts.out.display()
             );
         }
@@ -237,7 +246,7 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
         |sim: &Simulation, frame: usize, parts: u32, wall: [f64; 2], sums: [f64; 3], heads: &[(f64, f64)]| {
             RunCheckpoint {
                 case_digest,
-                build_digest: digest(GIT_REVISION.as_bytes()),
+                build_digest: digest(SOLVER_SOURCE.as_bytes()),
                 frame: frame as u64,
                 first_frame: this_first_frame as u64,
                 parts,
@@ -375,6 +384,7 @@ fn run_in_pool(case: &Case, opts: &RunOptions, threads: usize) -> Result<RunOutc
         outflow_head,
         version: env!("CARGO_PKG_VERSION").to_string(),
         git_revision: GIT_REVISION.to_string(),
+        solver_source: SOLVER_SOURCE.to_string(),
         cpu: crate::host::cpu_description(),
         started_from,
         geometry,

@@ -2,15 +2,10 @@
 //! outflow buffer hold a uniform supercritical stream, and particles
 //! created and removed balance the fluid count exactly.
 
-use std::path::PathBuf;
-
+use super::{one_thread, root};
 use sph_run::frames_reader::read_frames;
 use sph_run::validation::score_run;
-use sph_run::{load_case, run_case, RunOptions, RunOutcome};
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+use sph_run::{load_case, run_case, RunOutcome};
 
 /// y1 = 0.035 m at 0.0117 m spacing (3 rows), 3.5 s: depth and discharge
 /// at 0.5 m and 1.0 m within 3 % of the inflow values after the 2 s
@@ -24,7 +19,7 @@ fn buffers_hold_a_uniform_supercritical_stream() {
         .collect();
     let case = load_case(&root().join("cases/validation/uniform_channel.toml"), &set).unwrap();
     let dir = tempfile::tempdir().unwrap();
-    let opts = RunOptions::new(dir.path().to_path_buf());
+    let opts = one_thread(dir.path());
     let info = match run_case(&case, &opts).unwrap() {
         RunOutcome::Finished(info) => info,
         RunOutcome::Stopped(_, e) => panic!("stopped: {e}"),
@@ -107,7 +102,7 @@ fn interior_ratio_of_t1(extra: &[&str]) -> (f64, Vec<f64>) {
     .collect();
     let case = load_case(&root().join("cases/T1.toml"), &set).unwrap();
     let dir = tempfile::tempdir().unwrap();
-    let opts = RunOptions::new(dir.path().to_path_buf());
+    let opts = one_thread(dir.path());
     if let RunOutcome::Stopped(_, e) = run_case(&case, &opts).unwrap() {
         panic!("stopped: {e}");
     }

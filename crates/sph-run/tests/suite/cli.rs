@@ -1,12 +1,8 @@
 //! The `sph-run` binary: bad case files are refused with one line and exit 2;
 //! a good one writes frames.parquet and run.json.
 
-use std::path::PathBuf;
+use super::root;
 use std::process::Command;
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
 
 #[test]
 fn bad_cases_are_refused_with_one_line() {

@@ -5,7 +5,7 @@
 use proptest::prelude::*;
 use sph_run::parse_case;
 
-const VALID: &str = include_str!("../../../cases/T1.toml");
+const VALID: &str = include_str!("../../../../cases/T1.toml");
 
 /// Keys and values worth throwing at the parser.
 const KEYS: &[&str] = &[

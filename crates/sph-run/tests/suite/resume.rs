@@ -2,28 +2,15 @@
 //! writes the same bytes as a run never stopped; SIGTERM stops at the next
 //! frame with a checkpoint, a readable frames.parquet and exit code 130.
 
-use std::path::{Path, PathBuf};
+use super::coarse_run;
+use std::path::Path;
 use std::process::Command;
 use std::time::{Duration, SystemTime, UNIX_EPOCH};
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
 
 /// T1 at 0.015 m with the tailgate, started full (so the controller and
 /// the buffers all carry state across the checkpoint), 0.6 s.
 fn command(out: &Path, extra: &[&str]) -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_sph-run"));
-    c.arg(root().join("cases/T1.toml")).arg("--out").arg(out).arg("-q");
-    for s in [
-        "particles.spacing=0.015",
-        "time.end=0.6",
-        "output.interval=0.05",
-        "scene.tailgate=true",
-        "scene.initially_dry=false",
-    ] {
-        c.arg("--set").arg(s);
-    }
+    let mut c = coarse_run("cases/T1.toml", out, &["--set", "time.end=0.6"]);
     c.args(extra);
     c
 }
@@ -139,4 +126,44 @@ fn a_second_run_on_a_folder_being_written_is_refused() {
     assert_eq!(frames.len(), 13);
     // The lock went with the first run: the folder can be run again.
     assert!(command(&out, &["--resume"]).status().unwrap().success());
+}
+
+/// A checkpoint remembers the solver sources of the build that wrote it
+/// (`solver_source` in run.json): resumed by the same build it raises no
+/// warning; with another digest (a build of other sources) the resume warns
+/// that the run mixes the two and names this build's digest. The state is a
+/// finished run's kept final state, saved as the folder's checkpoint.
+#[test]
+fn a_resume_warns_of_a_checkpoint_of_other_solver_sources() {
+    use sph_run::checkpoint::{digest, RunCheckpoint, FINAL};
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let short = ["--set", "time.end=0.1"];
+    assert!(command(&out, &[&short[..], &["--keep-final-state"]].concat())
+        .status()
+        .unwrap()
+        .success());
+    let info: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
+    let source = info["solver_source"].as_str().unwrap().to_string();
+    assert!(
+        source.len() == 16 && source.chars().all(|c| c.is_ascii_hexdigit()),
+        "{source}"
+    );
+    let state = RunCheckpoint::load_file(&out.join(FINAL)).unwrap().unwrap();
+    assert_eq!(state.build_digest, digest(source.as_bytes()));
+    let resume = |c: &RunCheckpoint| {
+        c.save(&out).unwrap();
+        let o = command(&out, &[&short[..], &["--resume"]].concat()).output().unwrap();
+        String::from_utf8_lossy(&o.stderr).to_string()
+    };
+    let same = resume(&state);
+    assert!(!same.contains("other solver sources"), "{same}");
+    let mut other = state.clone();
+    other.build_digest ^= 1;
+    let warned = resume(&other);
+    assert!(
+        warned.contains("other solver sources") && warned.contains(&source),
+        "{warned}"
+    );
 }

@@ -3,31 +3,17 @@
 //! geometry, asks for k-epsilon from a mixing-length source, starts past
 //! its end or has no checkpoint to start from is refused with one line.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
 use std::time::{Duration, Instant};
 
+use super::{coarse_run, root};
 use sph_run::checkpoint::RunCheckpoint;
 use sph_run::frames_reader::{read_frames, Frame};
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
 /// T1 at 0.015 m with the tailgate, started full, frames every 0.05 s.
 fn command(case: &str, out: &Path, extra: &[&str]) -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_sph-run"));
-    c.arg(root().join(case)).arg("--out").arg(out).arg("-q");
-    for s in [
-        "particles.spacing=0.015",
-        "output.interval=0.05",
-        "scene.tailgate=true",
-        "scene.initially_dry=false",
-    ] {
-        c.arg("--set").arg(s);
-    }
-    c.args(extra);
-    c
+    coarse_run(case, out, extra)
 }
 
 fn run(mut c: Command) -> Output {

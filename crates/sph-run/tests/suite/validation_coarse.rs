@@ -2,17 +2,14 @@
 //! physics against the reference with a stated tolerance (the full ladder is
 //! `make validate`). Also: serial and parallel runs are bitwise equal.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
+use super::{one_thread, root};
 use sph_core::Simulation;
 use sph_run::frames_reader::read_frames;
 use sph_run::scenes::build_scene;
 use sph_run::validation::score_run;
-use sph_run::{load_case, run_case, Case, RunOptions, RunOutcome};
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+use sph_run::{load_case, run_case, Case, RunOutcome};
 
 fn case(name: &str, set: &[&str]) -> Case {
     let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
@@ -21,7 +18,7 @@ fn case(name: &str, set: &[&str]) -> Case {
 
 /// Run and score; returns (metric, error) pairs and the run's record.
 fn run_and_score(c: &Case, dir: &Path) -> (Vec<(String, f64)>, sph_run::RunInfo) {
-    let opts = RunOptions::new(dir.to_path_buf());
+    let opts = one_thread(dir);
     let info = match run_case(c, &opts).unwrap() {
         RunOutcome::Finished(info) => info,
         RunOutcome::Stopped(_, e) => panic!("{}: stopped: {e}", c.name),

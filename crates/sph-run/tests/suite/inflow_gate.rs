@@ -8,15 +8,10 @@
 //! under the lip and never reaches the gate: a run without a roller there
 //! is the same, bit for bit, with or without it.
 
-use std::path::PathBuf;
-
+use super::root;
 use sph_core::{ParticleInit, Simulation, Vec2};
 use sph_run::load_case;
 use sph_run::scenes::build_scene;
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
 
 /// T5 at 0.015 m, dry, with or without the gate.
 fn t5_scene(gate: bool) -> sph_core::Scene {
