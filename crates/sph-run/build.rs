@@ -1,6 +1,6 @@
 // Bake two identities of the build into the binary:
 // - SPH_GIT_REVISION, the git revision, with "-dirty" when the solver's
-//   sources differ from it (run.json and the Parquet metadata: a run of an
+//   sources (the paths below) differ from it (run.json and the Parquet metadata: a run of an
 //   uncommitted build must not pass for one of the commit);
 // - SPH_SOLVER_SOURCE, a digest of the files that decide what a run
 //   computes (the solver's and the runner's sources, their manifests, the
@@ -32,27 +32,26 @@ fn main() {
             .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
     };
     let rev = git(&["rev-parse", "--short=12", "HEAD"]).unwrap_or_else(|| "unknown".to_string());
-    let dirty = git(&[
-        "status",
-        "--porcelain",
-        "--untracked-files=no",
-        "--",
-        "../../crates",
-        "../../Cargo.toml",
-        "../../Cargo.lock",
-    ])
-    .is_some_and(|s| !s.is_empty());
+    let solver_paths: Vec<String> = SOLVER_DIRS
+        .iter()
+        .chain(&SOLVER_FILES)
+        .map(|p| format!("../../{p}"))
+        .collect();
+    let mut status = vec!["status", "--porcelain", "--untracked-files=no", "--"];
+    status.extend(solver_paths.iter().map(String::as_str));
+    let dirty = git(&status).is_some_and(|s| !s.is_empty());
     let suffix = if dirty { "-dirty" } else { "" };
     println!("cargo:rustc-env=SPH_GIT_REVISION={rev}{suffix}");
 
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     println!("cargo:rustc-env=SPH_SOLVER_SOURCE={:016x}", solver_digest(&root));
 
+    // Only the solver's paths: an edit elsewhere (jump-chart, a test) does
+    // not rebuild, and in release relink, sph-run.
     println!("cargo:rerun-if-changed=../../.git/HEAD");
     println!("cargo:rerun-if-changed=../../.git/refs/heads");
-    println!("cargo:rerun-if-changed=../../crates");
-    for f in &SOLVER_FILES[2..] {
-        println!("cargo:rerun-if-changed=../../{f}");
+    for p in &solver_paths {
+        println!("cargo:rerun-if-changed={p}");
     }
 }
 
