@@ -11,11 +11,6 @@ use super::{coarse_run, root};
 use sph_run::checkpoint::RunCheckpoint;
 use sph_run::frames_reader::{read_frames, Frame};
 
-/// T1 at 0.015 m with the tailgate, started full, frames every 0.05 s.
-fn command(case: &str, out: &Path, extra: &[&str]) -> Command {
-    coarse_run(case, out, extra)
-}
-
 fn run(mut c: Command) -> Output {
     c.output().unwrap()
 }
@@ -45,11 +40,11 @@ fn a_branch_of_the_same_case_continues_its_source_to_the_bit() {
         dir.path().join("branch"),
     );
     let end = ["--set", "time.end=0.5"];
-    assert!(run(command("cases/T1.toml", &full, &end)).status.success());
+    assert!(run(coarse_run("cases/T1.toml", &full, &end)).status.success());
 
     // The source: the same flow with a later end, killed once it has
     // checkpointed past 0.1 s (a checkpoint at nearly every frame).
-    let mut child = command(
+    let mut child = coarse_run(
         "cases/T1.toml",
         &source,
         &["--set", "time.end=5", "--checkpoint-every", "0.0001"],
@@ -66,7 +61,7 @@ fn a_branch_of_the_same_case_continues_its_source_to_the_bit() {
     let t0 = checkpointed().expect("the source wrote no checkpoint in 120 s");
     assert!((0.1..0.5).contains(&t0), "checkpoint at {t0} s");
 
-    let mut c = command("cases/T1.toml", &branch, &end);
+    let mut c = coarse_run("cases/T1.toml", &branch, &end);
     c.arg("--start-from").arg(&source);
     let o = run(c);
     assert!(o.status.success(), "{}", stderr(&o));
@@ -111,7 +106,7 @@ fn a_branch_of_the_same_case_continues_its_source_to_the_bit() {
     // A branch killed after a checkpoint of its own and resumed ends with
     // the same frames, and counts them right.
     let killed = dir.path().join("killed");
-    let mut c = command(
+    let mut c = coarse_run(
         "cases/T1.toml",
         &killed,
         &["--set", "time.end=0.5", "--checkpoint-every", "0.0001"],
@@ -129,7 +124,7 @@ fn a_branch_of_the_same_case_continues_its_source_to_the_bit() {
         own().is_some_and(|t| t >= t0 + 0.1),
         "the branch wrote no checkpoint past {t0} + 0.1 s"
     );
-    let mut c = command("cases/T1.toml", &killed, &["--set", "time.end=0.5", "--resume"]);
+    let mut c = coarse_run("cases/T1.toml", &killed, &["--set", "time.end=0.5", "--resume"]);
     c.arg("--start-from").arg(&source);
     assert!(run(c).status.success());
     let k = read_frames(&killed.join("frames.parquet")).unwrap();
@@ -141,7 +136,7 @@ fn a_branch_of_the_same_case_continues_its_source_to_the_bit() {
 
     // Another artificial viscosity: the same start, then another flow.
     let other = dir.path().join("other");
-    let mut c = command(
+    let mut c = coarse_run(
         "cases/T1.toml",
         &other,
         &["--set", "time.end=0.5", "--set", "numerics.artificial_viscosity=0.005"],
@@ -155,7 +150,7 @@ fn a_branch_of_the_same_case_continues_its_source_to_the_bit() {
     // Refused, with the file and the key named, nothing written:
     let refused = |case: &str, extra: &[&str], from: &Path, expect: &str| {
         let out = dir.path().join("refused");
-        let mut c = command(case, &out, extra);
+        let mut c = coarse_run(case, &out, extra);
         c.arg("--start-from").arg(from);
         let o = run(c);
         let e = stderr(&o);
@@ -189,7 +184,7 @@ fn a_branch_of_the_same_case_continues_its_source_to_the_bit() {
 
     // With VTK: the series lists the branch's frames, every one on disk.
     let vtk = dir.path().join("vtk");
-    let mut c = command("cases/T1.toml", &vtk, &end);
+    let mut c = coarse_run("cases/T1.toml", &vtk, &end);
     c.arg("--start-from").arg(&source).arg("--vtk");
     assert!(run(c).status.success());
     let pvd = std::fs::read_to_string(vtk.join("frames.pvd")).unwrap();
@@ -207,11 +202,11 @@ fn a_branch_of_the_same_case_continues_its_source_to_the_bit() {
     // (0.25 s = 5 x 0.05 s to the bit: an end that is not a whole number
     // of frame intervals in floating point ends one ulp off the longer
     // run's frame time, and the last step with it.)
-    let mut c = command("cases/T1.toml", &short, &["--set", "time.end=0.25"]);
+    let mut c = coarse_run("cases/T1.toml", &short, &["--set", "time.end=0.25"]);
     c.arg("--keep-final-state");
     assert!(run(c).status.success());
     assert!(short.join("final_state.bin").exists() && !short.join("checkpoint.bin").exists());
-    let mut c = command("cases/T1.toml", &on, &end);
+    let mut c = coarse_run("cases/T1.toml", &on, &end);
     c.arg("--start-from").arg(&short);
     let o = run(c);
     assert!(o.status.success(), "{}", stderr(&o));

@@ -155,7 +155,10 @@ fn a_resume_warns_of_a_checkpoint_of_other_solver_sources() {
     let resume = |c: &RunCheckpoint| {
         c.save(&out).unwrap();
         let o = command(&out, &[&short[..], &["--resume"]].concat()).output().unwrap();
-        String::from_utf8_lossy(&o.stderr).to_string()
+        let stderr = String::from_utf8_lossy(&o.stderr).to_string();
+        // The resume ran past the check, so no warning means none was due.
+        assert!(o.status.success(), "{stderr}");
+        stderr
     };
     let same = resume(&state);
     assert!(!same.contains("other solver sources"), "{same}");
