@@ -32,46 +32,55 @@ fn main() {
             .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
     };
     let rev = git(&["rev-parse", "--short=12", "HEAD"]).unwrap_or_else(|| "unknown".to_string());
-    let solver_paths: Vec<String> = SOLVER_DIRS
-        .iter()
-        .chain(&SOLVER_FILES)
-        .map(|p| format!("../../{p}"))
-        .collect();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let files = solver_files(&root);
+    // The same files for the "-dirty" check, the digest and the rerun
+    // triggers: an edit elsewhere (jump-chart, a test, src/bin) neither
+    // marks the revision dirty nor rebuilds, and in release relinks, sph-run.
+    // A new solver file needs a `mod` line in one already listed.
+    let paths: Vec<String> = files.iter().map(|f| format!("../../{}", slash(f))).collect();
     let mut status = vec!["status", "--porcelain", "--untracked-files=no", "--"];
-    status.extend(solver_paths.iter().map(String::as_str));
+    status.extend(paths.iter().map(String::as_str));
     let dirty = git(&status).is_some_and(|s| !s.is_empty());
     let suffix = if dirty { "-dirty" } else { "" };
     println!("cargo:rustc-env=SPH_GIT_REVISION={rev}{suffix}");
+    println!(
+        "cargo:rustc-env=SPH_SOLVER_SOURCE={:016x}",
+        solver_digest(&root, &files)
+    );
 
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    println!("cargo:rustc-env=SPH_SOLVER_SOURCE={:016x}", solver_digest(&root));
-
-    // Only the solver's paths: an edit elsewhere (jump-chart, a test) does
-    // not rebuild, and in release relink, sph-run.
     println!("cargo:rerun-if-changed=../../.git/HEAD");
     println!("cargo:rerun-if-changed=../../.git/refs/heads");
-    for p in &solver_paths {
+    for p in &paths {
         println!("cargo:rerun-if-changed={p}");
     }
 }
 
-/// FNV-1a 64 over each file's path (relative to `root`, '/'-separated) and
-/// bytes, in path order; a missing file counts as empty.
-fn solver_digest(root: &Path) -> u64 {
+/// The solver's files, relative to `root`, sorted.
+fn solver_files(root: &Path) -> Vec<PathBuf> {
     let mut files: Vec<PathBuf> = SOLVER_FILES.iter().map(PathBuf::from).collect();
     for dir in SOLVER_DIRS {
         collect(root, Path::new(dir), &mut files);
     }
     files.sort();
+    files
+}
+
+fn slash(f: &Path) -> String {
+    f.to_string_lossy().replace('\\', "/")
+}
+
+/// FNV-1a 64 over each file's path (relative to `root`, '/'-separated) and
+/// bytes, in path order; a missing file counts as empty.
+fn solver_digest(root: &Path, files: &[PathBuf]) -> u64 {
     let mut h = 0xcbf2_9ce4_8422_2325u64;
     let mut eat = |bytes: &[u8]| {
         for &b in bytes {
             h = (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3);
         }
     };
-    for f in &files {
-        let name = f.to_string_lossy().replace('\\', "/");
-        eat(name.as_bytes());
+    for f in files {
+        eat(slash(f).as_bytes());
         eat(&[0]);
         eat(&std::fs::read(root.join(f)).unwrap_or_default());
         eat(&[0]);

@@ -3,8 +3,12 @@
 //! Every configuration (scene x threads) runs in its own child process, so
 //! that its peak resident memory (VmHWM) is its own. A child builds the
 //! scene (timed as start-up), takes a few warm-up steps, then times a fixed
-//! number of steps; output is never written. The driver prints a table and
-//! writes `reports/bench/bench.csv`.
+//! number of steps; output is never written. The driver runs every
+//! configuration `--rounds` times (3 by default), the rounds interleaved, and
+//! prints and writes to `reports/bench/bench.csv` each configuration's median
+//! round with the rounds' lowest and highest rate, then the speed issue's
+//! targets read off the medians: a single timing on this shared host moves by
+//! 20-50 % from one run to the next (BENCHMARKS.md).
 //!
 //! Rate = mean fluid particles x steps / wall seconds of the timed steps.
 //! Each line ends with the processor it ran on (`sph_run::host`): the same
@@ -39,9 +43,17 @@ struct Args {
     /// Only the smaller scenes (a smoke test).
     #[arg(long)]
     quick: bool,
+    /// Only these scenes (repeatable; all by default): more rounds of a
+    /// few scenes for a ratio such as the two-thread gain.
+    #[arg(long = "scene", value_name = "SCENE")]
+    scenes: Vec<String>,
     /// CSV to write.
     #[arg(long, default_value = "reports/bench/bench.csv")]
     csv: PathBuf,
+    /// Timings of each configuration; the CSV and the table give the median
+    /// and the spread.
+    #[arg(long, default_value_t = 3)]
+    rounds: usize,
     /// Repository root (where cases/ is).
     #[arg(long, default_value = ".")]
     root: PathBuf,
@@ -148,8 +160,13 @@ const BENCHES: &[Bench] = &[
     },
 ];
 
-const HEADER: &str =
-    "scene,particles,threads,steps,startup_s,wall_s,particle_steps_per_s,peak_rss_bytes,bytes_per_particle,cpu";
+/// The child's line: one timing of one configuration.
+const CHILD_FIELDS: usize = 10;
+
+/// The CSV: per configuration, the median round's timing, the spread of the
+/// rounds' rates, and the memory.
+const HEADER: &str = "scene,particles,threads,steps,rounds,startup_s,wall_s,particle_steps_per_s,\
+                      rate_min,rate_max,peak_rss_bytes,bytes_per_particle,cpu";
 
 fn main() -> ExitCode {
     let args = Args::parse();
@@ -166,45 +183,211 @@ fn main() -> ExitCode {
     }
 }
 
+/// One child's timing: its CSV fields (the processor last, whole).
+struct Sample {
+    fields: Vec<String>,
+    rate: f64,
+}
+
+impl Sample {
+    fn parse(line: &str) -> Result<Self> {
+        let fields: Vec<String> = line.splitn(CHILD_FIELDS, ',').map(str::to_string).collect();
+        if fields.len() != CHILD_FIELDS {
+            bail!("child line with {} fields, not {CHILD_FIELDS}: {line}", fields.len());
+        }
+        let rate = fields[6]
+            .parse()
+            .with_context(|| format!("child rate {:?}", fields[6]))?;
+        Ok(Self { fields, rate })
+    }
+}
+
+/// A configuration's rounds.
+struct Config<'a> {
+    bench: &'a Bench,
+    threads: usize,
+    samples: Vec<Sample>,
+}
+
+impl Config<'_> {
+    /// The median round (the lower of the middle two for an even count).
+    fn median(&self) -> &Sample {
+        let mut order: Vec<&Sample> = self.samples.iter().collect();
+        order.sort_by(|a, b| a.rate.total_cmp(&b.rate));
+        order[(order.len() - 1) / 2]
+    }
+
+    fn spread(&self) -> (f64, f64) {
+        let rates = self.samples.iter().map(|s| s.rate);
+        (rates.clone().fold(f64::INFINITY, f64::min), rates.fold(0.0, f64::max))
+    }
+
+    fn csv_line(&self) -> String {
+        let m = &self.median().fields;
+        let (lo, hi) = self.spread();
+        format!(
+            "{},{},{},{},{},{},{},{},{lo:.4e},{hi:.4e},{},{},{}",
+            m[0],
+            m[1],
+            m[2],
+            m[3],
+            self.samples.len(),
+            m[4],
+            m[5],
+            m[6],
+            m[7],
+            m[8],
+            m[9]
+        )
+    }
+}
+
+/// Runs every configuration `--rounds` times, the rounds interleaved (each
+/// round runs every scene at every thread count before the next begins), so
+/// that a slow phase of the host falls on every configuration alike rather
+/// than on one; reports each configuration's median round.
 fn drive(args: &Args) -> Result<()> {
+    if args.rounds == 0 {
+        bail!("--rounds: at least 1");
+    }
+    if let Some(name) = args
+        .scenes
+        .iter()
+        .find(|n| BENCHES.iter().all(|b| b.name != n.as_str()))
+    {
+        bail!("--scene {name}: no such benchmark scene");
+    }
     let exe = std::env::current_exe()?;
-    let mut lines = vec![HEADER.to_string()];
+    let mut configs: Vec<Config> = BENCHES
+        .iter()
+        .filter(|b| b.quick || !args.quick)
+        .filter(|b| args.scenes.is_empty() || args.scenes.iter().any(|n| n == b.name))
+        .flat_map(|bench| {
+            args.thread_counts.iter().map(move |&threads| Config {
+                bench,
+                threads,
+                samples: Vec::new(),
+            })
+        })
+        .collect();
     eprintln!("cpu: {}", sph_run::host::cpu_description());
-    eprintln!(
-        "{:<24} {:>9} {:>3} {:>6} {:>9} {:>8} {:>14} {:>10}",
-        "scene", "particles", "thr", "steps", "startup", "wall", "p-steps/s", "B/particle"
-    );
-    for b in BENCHES.iter().filter(|b| b.quick || !args.quick) {
-        eprintln!("# {}", b.what);
-        for &threads in &args.thread_counts {
+    for round in 1..=args.rounds {
+        eprintln!("round {round} of {}", args.rounds);
+        for c in &mut configs {
             let out = Command::new(&exe)
                 .arg("--one")
-                .arg(b.name)
+                .arg(c.bench.name)
                 .arg("--threads")
-                .arg(threads.to_string())
+                .arg(c.threads.to_string())
                 .arg("--root")
                 .arg(&args.root)
                 .args(args.set.iter().flat_map(|s| ["--set", s.as_str()]))
                 .output()
                 .with_context(|| format!("{}: cannot start the child", exe.display()))?;
             if !out.status.success() {
-                bail!("{}: {}", b.name, String::from_utf8_lossy(&out.stderr).trim());
+                bail!("{}: {}", c.bench.name, String::from_utf8_lossy(&out.stderr).trim());
             }
-            let line = String::from_utf8(out.stdout)?.trim().to_string();
-            let f: Vec<&str> = line.split(',').collect();
+            let sample = Sample::parse(String::from_utf8(out.stdout)?.trim())?;
             eprintln!(
-                "{:<24} {:>9} {:>3} {:>6} {:>8}s {:>7}s {:>14} {:>10}",
-                f[0], f[1], f[2], f[3], f[4], f[5], f[6], f[8]
+                "  {:<30} {} thr  {:.3e} p-steps/s",
+                c.bench.name, c.threads, sample.rate
             );
-            lines.push(line);
+            c.samples.push(sample);
         }
     }
+    print_table(&configs, args.rounds);
+    print_targets(&configs);
+    let lines: Vec<String> = std::iter::once(HEADER.to_string())
+        .chain(configs.iter().map(Config::csv_line))
+        .collect();
     if let Some(dir) = args.csv.parent() {
         std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create", dir.display()))?;
     }
     sph_run::atomic::write(&args.csv, (lines.join("\n") + "\n").as_bytes())?;
     eprintln!("wrote {}", args.csv.display());
     Ok(())
+}
+
+fn print_table(configs: &[Config], rounds: usize) {
+    eprintln!(
+        "\n{:<30} {:>9} {:>3} {:>6} {:>9} {:>8} {:>12} {:>21} {:>10}",
+        "scene", "particles", "thr", "steps", "startup", "wall", "p-steps/s", "rounds: min - max", "B/particle"
+    );
+    let mut what = "";
+    for c in configs {
+        if c.bench.what != what {
+            what = c.bench.what;
+            eprintln!("# {what}");
+        }
+        let m = &c.median().fields;
+        let (lo, hi) = c.spread();
+        eprintln!(
+            "{:<30} {:>9} {:>3} {:>6} {:>8}s {:>7}s {:>12.4e} {:>2}: {:.3e} - {:.3e} {:>10}",
+            m[0],
+            m[1],
+            m[2],
+            m[3],
+            m[4],
+            m[5],
+            c.median().rate,
+            rounds,
+            lo,
+            hi,
+            m[8]
+        );
+    }
+}
+
+/// The speed issue's targets, from the medians (a line only for the
+/// configurations this run has).
+fn print_targets(configs: &[Config]) {
+    let find = |name: &str, threads: usize| configs.iter().find(|c| c.bench.name == name && c.threads == threads);
+    let rate = |name: &str, threads: usize| find(name, threads).map(|c| c.median().rate);
+    eprintln!("\ntargets (medians):");
+    let verdict = |ok: bool| if ok { "met" } else { "not met" };
+    for (name, target) in [
+        ("T1_dx010_mixing_length_single", 3.0e6),
+        ("T1_dx010_mixing_length", 3.0e6),
+        ("dam_break_5k", 3.5e6),
+        ("dam_break_5k_single", 3.5e6),
+    ] {
+        if let Some(r) = rate(name, 2) {
+            eprintln!(
+                "  {name}, 2 threads: {r:.3e} p-steps/s, target {target:.1e}: {}",
+                verdict(r >= target)
+            );
+        }
+    }
+    if let (Some(small), Some(large)) = (rate("dam_break_5k", 1), rate("dam_break_320k", 1)) {
+        let ratio = small / large;
+        eprintln!(
+            "  time per particle-step, 320k over 5k, 1 thread: {ratio:.2}, target at most 1.3: {}",
+            verdict(ratio <= 1.3)
+        );
+    }
+    if let (Some(one), Some(two)) = (find("dam_break_80k", 1), find("dam_break_80k", 2)) {
+        // Each round's two-thread rate over the same round's one-thread rate.
+        let mut gains: Vec<f64> = one
+            .samples
+            .iter()
+            .zip(&two.samples)
+            .map(|(a, b)| b.rate / a.rate)
+            .collect();
+        gains.sort_by(f64::total_cmp);
+        let gain = gains[(gains.len() - 1) / 2];
+        eprintln!(
+            "  80k dam break, 2 threads over 1 (median of the rounds' ratios {}): {gain:.2}, target at least 1.8: {}",
+            gains.iter().map(|g| format!("{g:.2}")).collect::<Vec<_>>().join(", "),
+            verdict(gain >= 1.8)
+        );
+    }
+    if let Some(c) = find("dam_break_320k", 1) {
+        let bytes: f64 = c.median().fields[8].parse().unwrap_or(f64::NAN);
+        eprintln!(
+            "  memory at 320k particles: {bytes:.0} B/particle, target under 1024: {}",
+            verdict(bytes < 1024.0)
+        );
+    }
 }
 
 fn run_one(root: &Path, name: &str, threads: usize, extra: &[String]) -> Result<String> {
