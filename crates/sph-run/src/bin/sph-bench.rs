@@ -202,6 +202,14 @@ impl Sample {
     }
 }
 
+/// The median of `items` by `key` (the lower of the middle two for an even
+/// count, so that it is one of the items).
+fn lower_median<T>(mut items: Vec<T>, key: impl Fn(&T) -> f64) -> T {
+    items.sort_by(|a, b| key(a).total_cmp(&key(b)));
+    let mid = (items.len() - 1) / 2;
+    items.swap_remove(mid)
+}
+
 /// A configuration's rounds.
 struct Config<'a> {
     bench: &'a Bench,
@@ -210,11 +218,9 @@ struct Config<'a> {
 }
 
 impl Config<'_> {
-    /// The median round (the lower of the middle two for an even count).
+    /// The median round.
     fn median(&self) -> &Sample {
-        let mut order: Vec<&Sample> = self.samples.iter().collect();
-        order.sort_by(|a, b| a.rate.total_cmp(&b.rate));
-        order[(order.len() - 1) / 2]
+        lower_median(self.samples.iter().collect(), |s| s.rate)
     }
 
     fn spread(&self) -> (f64, f64) {
@@ -319,21 +325,12 @@ fn print_table(configs: &[Config], rounds: usize) {
             what = c.bench.what;
             eprintln!("# {what}");
         }
-        let m = &c.median().fields;
+        let median = c.median();
+        let m = &median.fields;
         let (lo, hi) = c.spread();
         eprintln!(
             "{:<30} {:>9} {:>3} {:>6} {:>8}s {:>7}s {:>12.4e} {:>2}: {:.3e} - {:.3e} {:>10}",
-            m[0],
-            m[1],
-            m[2],
-            m[3],
-            m[4],
-            m[5],
-            c.median().rate,
-            rounds,
-            lo,
-            hi,
-            m[8]
+            m[0], m[1], m[2], m[3], m[4], m[5], median.rate, rounds, lo, hi, m[8]
         );
     }
 }
@@ -374,7 +371,7 @@ fn print_targets(configs: &[Config]) {
             .map(|(a, b)| b.rate / a.rate)
             .collect();
         gains.sort_by(f64::total_cmp);
-        let gain = gains[(gains.len() - 1) / 2];
+        let gain = lower_median(gains.clone(), |&g| g);
         eprintln!(
             "  80k dam break, 2 threads over 1 (median of the rounds' ratios {}): {gain:.2}, target at least 1.8: {}",
             gains.iter().map(|g| format!("{g:.2}")).collect::<Vec<_>>().join(", "),
