@@ -30,7 +30,7 @@ SNAPSHOTS_T4 := 15,18,22,24
 SNAPSHOTS_T6 := 30,40,50,60,70,80
 SNAPSHOTS_DEFAULT := 10,20,30
 
-.PHONY: FORCE help build test demo validate stability bench lint clean clean-runs reproduce-paper reproduce-paper-quick paper-runs paper-analysis paper-report
+.PHONY: FORCE help build test demo validate stability bench lint clean clean-runs reproduce-paper reproduce-paper-quick paper-runs paper-analysis paper-report tailwater-sweep
 
 help:
 	@echo "make build     release build of the workspace"
@@ -47,6 +47,8 @@ help:
 	@echo "make paper-runs             the paper cases' runs only (RUNS/C/frames.parquet; PAPER_CASES=\"T1 T6\" for some)"
 	@echo "make paper-analysis         runs, probes, spectra and each case's figures (PAPER_CASES as above)"
 	@echo "make paper-report           the study figures and REPORT.md from reports/paper/data (no run)"
+	@echo "make tailwater-sweep        SWEEP_CASES at SWEEP_FRACTIONS of their Table 1 tailwater, 100 s each (make -j2: two"
+	@echo "                            side by side), probes, and reports/sweep/sweep.svg, sweep.csv (jump type against yt/y1)"
 	@echo "make clean                  cargo clean, and the quick study's runs-quick/ and reports/paper-quick/"
 	@echo "make clean-runs             delete runs/ (every run, checkpoints included)"
 
@@ -182,6 +184,36 @@ paper-report: | build
 	$(RELEASE)/jump-chart resolution --runs $(DATA) -o $(PAPER)/resolution_error_vs_cost.svg || \
 	  echo "$(PAPER)/resolution_error_vs_cost.svg: not drawn (above)"
 	$(RELEASE)/jump-chart report --runs $(DATA) --validation reports/validation/summary.csv -o $(PAPER)
+
+# The tailwater sweep: where each test's jump types live in the model. Every
+# case of SWEEP_CASES runs at each fraction of SWEEP_FRACTIONS of its Table 1
+# tailwater (the case file's scene.tailwater_depth; the tailgate holds the new
+# depth), into SWEEP/<case>-yt<fraction>/, from the filled start; probes with
+# the study's spin-up; then one figure and table of the shares of A-jump,
+# wave-jump and B-jump frames against yt/y1 (jump-chart sweep). A run costs
+# what its case costs (about 13 min on one thread of session 40's Zen 5 host).
+SWEEP ?= runs/sweep
+SWEEP_REPORT ?= reports/sweep
+SWEEP_CASES ?= T1 T6 T7
+SWEEP_FRACTIONS ?= 0.88 0.90 0.92 0.94 0.96 1.00
+SWEEP_DIRS := $(foreach c,$(SWEEP_CASES),$(foreach f,$(SWEEP_FRACTIONS),$(SWEEP)/$(c)-yt$(f)))
+sweep_case = $(word 1,$(subst -yt, ,$(1)))
+sweep_fraction = $(word 2,$(subst -yt, ,$(1)))
+
+$(SWEEP)/%/frames.parquet: cases/$$(call sweep_case,$$*).toml $$(if $$(wildcard $(SWEEP)/$$*/checkpoint.bin),FORCE) | build
+	yt=$$(sed -n 's/^tailwater_depth *= *\([0-9.]*\).*/\1/p' $<); \
+	[ -n "$$yt" ] || { echo "$<: no scene.tailwater_depth to sweep" >&2; exit 2; }; \
+	depth=$$(awk "BEGIN { printf \"%.4f\", $(call sweep_fraction,$*) * $$yt }"); \
+	$(RELEASE)/sph-run $< --out $(SWEEP)/$* --threads $(THREADS) --resume $(SET) --set scene.tailwater_depth=$$depth || \
+	  { status=$$?; [ $$status -eq 3 ] && [ -f $@ ] || exit $$status; \
+	    echo "$*: stopped by the solver ($(SWEEP)/$*/run.json, finished); analysed as far as it ran"; }
+
+$(SWEEP)/%/probes.parquet: $(SWEEP)/%/frames.parquet
+	$(RELEASE)/jump-probe $< -o $@ --spin-up $(SPIN_UP) \
+	  $$([ -f $(SWEEP)/$*/bed.parquet ] && echo --bed $(SWEEP)/$*/bed.parquet)
+
+tailwater-sweep: $(foreach d,$(SWEEP_DIRS),$(d)/probes.parquet) | build
+	$(RELEASE)/jump-chart sweep --runs $(SWEEP_DIRS) -o $(SWEEP_REPORT)
 
 # Keep every intermediate file of the chain (make would delete them otherwise).
 .SECONDARY:

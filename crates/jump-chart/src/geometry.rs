@@ -27,6 +27,11 @@ pub struct Channel {
     pub bed_lower: Option<f64>,
     /// Imposed tailwater depth above the lower bed \[m\].
     pub yt: Option<f64>,
+    /// Depth and velocity of the supercritical stream at the inflow \[m\], \[m/s\].
+    pub y1: Option<f64>,
+    pub v1: Option<f64>,
+    /// Height of the drop \[m\] (absent or 0 on a flat bed).
+    pub step_height: Option<f64>,
     /// Initial particle spacing \[m\].
     pub spacing: Option<f64>,
 }
@@ -94,6 +99,9 @@ pub fn from_value(path: &Path, value: &Value) -> Result<Geometry> {
         geometry.channel = Some(Channel {
             bed_lower: number("bed_lower")?,
             yt: number("yt")?,
+            y1: number("y1")?,
+            v1: number("v1")?,
+            step_height: number("step_height")?,
             spacing: number("spacing")?,
         });
     }
@@ -110,12 +118,14 @@ mod tests {
         let g = parse_geometry(
             p,
             r#"{"walls":[{"points":[[0,0.032],[0.5,0.032],[0.5,0],[2,0]],"slip":"no_slip"}],
-                "periodic_x":null,"channel":{"bed_lower":0.0,"yt":0.1663,"spacing":0.01,"step_x":0.5}}"#,
+                "periodic_x":null,"channel":{"bed_lower":0.0,"yt":0.1663,"spacing":0.01,"step_x":0.5,
+                "step_height":0.032,"y1":0.035,"v1":1.93}}"#,
         )
         .unwrap();
         assert_eq!(g.walls, vec![vec![(0.0, 0.032), (0.5, 0.032), (0.5, 0.0), (2.0, 0.0)]]);
         let c = g.channel.unwrap();
         assert_eq!((c.bed_lower, c.yt, c.spacing), (Some(0.0), Some(0.1663), Some(0.01)));
+        assert_eq!((c.y1, c.v1, c.step_height), (Some(0.035), Some(1.93), Some(0.032)));
 
         let err = parse_geometry(p, r#"{"walls":[{"points":[[0,"a"]]}]}"#).unwrap_err();
         assert_eq!(

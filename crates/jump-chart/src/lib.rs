@@ -9,6 +9,7 @@
 //! | error against wall time | [`validation_figure`] | `reports/validation/summary.csv` | - |
 //! | the resolution study's error against cost | [`resolution`] | `run.json`, `stats.parquet` of T1-dx015, T1, T1-dx005 | Figs 5, 6 |
 //! | regime chart | [`regime`] | Table 1 ([`paper`]) + `runs/<case>/probes.parquet` | Fig. 15 |
+//! | jump type against the tailwater | [`sweep`] | `run.json`, `probes.parquet` of runs at several yt | - |
 //! | time series | [`series`] | `probes.parquet` | Figs 16, 18, 20-23 |
 //! | spectra, r against d | [`spectra`] | `spectra.parquet`, `stats.parquet` | Figs 13-14, 17, 19, 24-25 |
 //! | overlaid spectra of runs | [`compare`] | several `spectra.parquet` | Figs 6, 9 |
@@ -37,6 +38,7 @@ pub mod resolution;
 pub mod series;
 pub mod snapshots;
 pub mod spectra;
+pub mod sweep;
 pub mod validation_figure;
 
 // The report beside the paper.

@@ -38,6 +38,20 @@ enum Command {
         #[arg(short, long, value_name = "OUT.svg")]
         out: PathBuf,
     },
+    /// The jump type against the tailwater: runs of a test at several
+    /// tailwater depths (`make tailwater-sweep`), each run's shares of
+    /// A-jump, wave-jump and B-jump frames against yt/y1, one panel per
+    /// case, with Table 1's tailwater and the momentum balance's marks
+    /// (k = 0, a pool to the step's edge, the B-jump and A-jump limits).
+    /// Writes DIR/sweep.svg and DIR/sweep.csv and prints the table.
+    Sweep {
+        /// Run folders (with run.json and probes.parquet), or folders of them.
+        #[arg(long, value_name = "DIR", num_args = 1.., required = true)]
+        runs: Vec<PathBuf>,
+        /// Output folder.
+        #[arg(short, long, value_name = "DIR")]
+        out: PathBuf,
+    },
     /// Time series of one run's probes: bed pressure (Figs 16, 18) and u, v
     /// 0.01 m above the bed (Figs 20-23), one panel per station; surface
     /// elevation up- and downstream; toe position; jump type per frame; the
@@ -186,6 +200,22 @@ fn real_main(command: Command) -> Result<()> {
             let simulated = jump_chart::runs::simulated_types(&runs, &names)?;
             let svg = jump_chart::regime::regime_svg(&jump_chart::regime::chart_tests(&simulated))?;
             wrote(jump_chart::svg::write_svg(&out, &svg)?);
+        }
+        Command::Sweep { runs, out } => {
+            if let Some(dir) = runs.iter().find(|d| !d.is_dir()) {
+                bail!("{}: --runs: no such folder", dir.display());
+            }
+            let points = jump_chart::sweep::read_sweep(&runs)?;
+            if points.is_empty() {
+                bail!("--runs: no run folder with both run.json and probes.parquet");
+            }
+            let csv = jump_chart::sweep::sweep_csv(&points);
+            print!("{csv}");
+            wrote(jump_chart::svg::write_svg(
+                &out.join("sweep.svg"),
+                &jump_chart::sweep::sweep_svg(&points)?,
+            )?);
+            wrote(jump_chart::svg::write_atomic(&out.join("sweep.csv"), &csv)?);
         }
         Command::Resolution { runs, out } => {
             if !runs.is_dir() {

@@ -53,11 +53,13 @@ pub fn a_jump_limit(f1: f64, s: f64) -> Option<f64> {
 }
 
 /// Tailwater ratio Y of the B-jump limit with face-load factor `k`. The
-/// residual Y^2 - 1 - kS(2+S) - 2F1^2(1 - 1/Y) is negative at Y = 1 and
-/// has a single minimum, so there is one root above 1.
+/// residual Y^2 - 1 - kS(2+S) - 2F1^2(1 - 1/Y) is negative just above
+/// Y = 1 (for F1 > 1) and has a single minimum, so there is one root above
+/// 1; at k = 0, Y = 1 is a root as well (no jump). The bracket starts just
+/// above it, so k = 0 gives Belanger's conjugate (sqrt(1 + 8 F1^2) - 1) / 2.
 pub fn b_jump_limit(f1: f64, s: f64, k: f64) -> Option<f64> {
     let residual = |y: f64| y * y - 1.0 - k * s * (2.0 + s) - 2.0 * f1 * f1 * (1.0 - 1.0 / y);
-    bisect(residual, 1.0, Y_MAX)
+    bisect(residual, 1.0 + 1e-9, Y_MAX)
 }
 
 /// Face-load factor k that the momentum balance needs for a jump at

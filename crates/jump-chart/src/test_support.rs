@@ -114,6 +114,16 @@ impl Svg {
         })
     }
 
+    /// `<circle>` elements filled with `colour`.
+    pub fn circles_coloured(&self, colour: RGBColor) -> usize {
+        let hex = hex(colour);
+        self.with_doc(|d| {
+            d.descendants()
+                .filter(|n| n.has_tag_name("circle") && n.attribute("fill") == Some(&hex))
+                .count()
+        })
+    }
+
     /// Elements whose fill or stroke is `colour`.
     pub fn count_coloured(&self, colour: RGBColor) -> usize {
         let hex = hex(colour);

@@ -109,7 +109,8 @@ impl CaseData {
     }
 }
 
-fn read_run_json(path: &Path) -> Result<RunJson> {
+/// Reads and parses `path` (one error line naming it when it cannot).
+pub(crate) fn read_run_json(path: &Path) -> Result<RunJson> {
     let text = std::fs::read_to_string(path).map_err(|error| Error::Open {
         path: path.to_path_buf(),
         error,

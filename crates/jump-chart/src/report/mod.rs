@@ -11,7 +11,7 @@
 //! report can be regenerated at any stage of `make reproduce-paper`. A
 //! file that is present but malformed is an error naming file and column.
 
-mod cases;
+pub(crate) mod cases;
 mod markdown;
 mod results;
 
