@@ -30,8 +30,9 @@ pub struct Channel {
     /// Depth and velocity of the supercritical stream at the inflow \[m\], \[m/s\].
     pub y1: Option<f64>,
     pub v1: Option<f64>,
-    /// Height of the drop \[m\] (absent or 0 on a flat bed).
+    /// Height of the drop \[m\] (absent or 0 on a flat bed) and its station \[m\].
     pub step_height: Option<f64>,
+    pub step_x: Option<f64>,
     /// Initial particle spacing \[m\].
     pub spacing: Option<f64>,
 }
@@ -102,6 +103,7 @@ pub fn from_value(path: &Path, value: &Value) -> Result<Geometry> {
             y1: number("y1")?,
             v1: number("v1")?,
             step_height: number("step_height")?,
+            step_x: number("step_x")?,
             spacing: number("spacing")?,
         });
     }
@@ -126,6 +128,7 @@ mod tests {
         let c = g.channel.unwrap();
         assert_eq!((c.bed_lower, c.yt, c.spacing), (Some(0.0), Some(0.1663), Some(0.01)));
         assert_eq!((c.y1, c.v1, c.step_height), (Some(0.035), Some(1.93), Some(0.032)));
+        assert_eq!(c.step_x, Some(0.5));
 
         let err = parse_geometry(p, r#"{"walls":[{"points":[[0,"a"]]}]}"#).unwrap_err();
         assert_eq!(

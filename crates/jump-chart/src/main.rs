@@ -43,7 +43,9 @@ enum Command {
     /// A-jump, wave-jump and B-jump frames against yt/y1, one panel per
     /// case, with Table 1's tailwater and the momentum balance's marks
     /// (k = 0, a pool to the step's edge, the B-jump and A-jump limits).
-    /// Writes DIR/sweep.svg and DIR/sweep.csv and prints the table.
+    /// A second figure, every case on one axis: the B-jump share against
+    /// the face load the balance needs at each run's tailwater. Writes
+    /// DIR/sweep.svg, DIR/sweep_load.svg and DIR/sweep.csv and prints the table.
     Sweep {
         /// Run folders (with run.json and probes.parquet), or folders of them.
         #[arg(long, value_name = "DIR", num_args = 1.., required = true)]
@@ -214,6 +216,10 @@ fn real_main(command: Command) -> Result<()> {
             wrote(jump_chart::svg::write_svg(
                 &out.join("sweep.svg"),
                 &jump_chart::sweep::sweep_svg(&points)?,
+            )?);
+            wrote(jump_chart::svg::write_svg(
+                &out.join("sweep_load.svg"),
+                &jump_chart::sweep::load_svg(&points)?,
             )?);
             wrote(jump_chart::svg::write_atomic(&out.join("sweep.csv"), &csv)?);
         }

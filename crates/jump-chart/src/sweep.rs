@@ -15,12 +15,23 @@
 //!   above it the corner must be under pressure from above;
 //! - the B-jump limit (k = 1) and the A-jump limit.
 //!
+//! A second figure puts every case on one axis: the share of B-jump
+//! frames against the face load k the balance needs at the run's
+//! tailwater ([`face_load_needed`]), with each test's k at Table 1's
+//! tailwater marked, where the laboratory saw its type.
+//!
+//! A run whose mean toe lies more than [`SWEPT_DISTANCE`] downstream of
+//! the drop has lost its jump to the outflow: its frames' types describe
+//! no jump at the drop, so it is drawn as a cross ("swept downstream")
+//! instead of on the share lines.
+//!
 //! A run folder is read from its `run.json` (`case`, and y1, V1, yt and
 //! the drop height under `geometry.channel`) and `probes.parquet`
 //! (metadata). `sweep.csv` lists the same points.
 
 use std::path::{Path, PathBuf};
 
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use crate::error::{Error, Result};
@@ -42,6 +53,8 @@ pub struct SweepPoint {
     pub v1: f64,
     pub yt: f64,
     pub step_height: f64,
+    /// Station of the drop [m] (None on a flat bed).
+    pub step_x: Option<f64>,
     /// Shares of the frames after the spin-up: A-jump, wave jump, B-jump.
     pub shares: [f64; 3],
     /// jump-probe's run label.
@@ -73,11 +86,21 @@ impl SweepPoint {
         face_load_needed(self.froude(), self.relative_drop(), self.tailwater_ratio())
     }
 
+    /// Whether the jump was swept downstream, away from the drop (see the module doc).
+    pub fn swept(&self) -> bool {
+        matches!((self.mean_toe, self.step_x), (Some(toe), Some(x)) if toe > x + SWEPT_DISTANCE)
+    }
+
     /// The run's tailwater over Table 1's, for a case named after a test.
     pub fn table_fraction(&self) -> Option<f64> {
         test_named(&self.case).map(|t| self.yt / t.yt)
     }
 }
+
+/// How far downstream of the drop a mean toe marks a swept-out jump [m]:
+/// the B-jumps of the sweep stand 0.1-0.3 m past the drop, the jump that
+/// left T7 at 0.90 yt at 1.4 m.
+pub const SWEPT_DISTANCE: f64 = 0.5;
 
 /// The shares' metadata keys, in the order of [`SweepPoint::shares`].
 pub const SHARE_KEYS: [&str; 3] = ["fraction_a_jump", "fraction_wave_jump", "fraction_b_jump"];
@@ -139,6 +162,7 @@ pub fn read_point(dir: &Path) -> Result<SweepPoint> {
         v1,
         yt,
         step_height,
+        step_x: channel.step_x,
         shares,
         label,
         alternations: number("alternations")?,
@@ -174,7 +198,7 @@ pub fn read_sweep(dirs: &[PathBuf]) -> Result<Vec<SweepPoint>> {
 }
 
 /// Header of [`sweep_csv`].
-pub const CSV_HEADER: &str = "case,run,y1_m,v1_m_s,F1,yt_m,yt_over_y1,yt_over_table,k_needed,a_share,wave_share,b_share,label,alternations,mean_toe_m";
+pub const CSV_HEADER: &str = "case,run,y1_m,v1_m_s,F1,yt_m,yt_over_y1,yt_over_table,k_needed,a_share,wave_share,b_share,label,alternations,mean_toe_m,swept";
 
 /// The points as CSV, one line each.
 pub fn sweep_csv(points: &[SweepPoint]) -> String {
@@ -182,7 +206,7 @@ pub fn sweep_csv(points: &[SweepPoint]) -> String {
     let mut text = format!("{CSV_HEADER}\n");
     for p in points {
         text += &format!(
-            "{},{},{:.4},{:.3},{:.3},{:.4},{:.3},{},{:.3},{:.3},{:.3},{:.3},{},{},{}\n",
+            "{},{},{:.4},{:.3},{:.3},{:.4},{:.3},{},{:.3},{:.3},{:.3},{:.3},{},{},{},{}\n",
             p.case,
             p.run.display(),
             p.y1,
@@ -198,6 +222,7 @@ pub fn sweep_csv(points: &[SweepPoint]) -> String {
             p.label,
             opt(p.alternations, 0),
             opt(p.mean_toe, 3),
+            p.swept(),
         );
     }
     text
@@ -314,6 +339,7 @@ fn draw_panel(area: &Area, case: &str, runs: &[&SweepPoint]) -> DrawResult {
     for (k, (name, colour)) in SHARES.iter().enumerate() {
         let line: Vec<(f64, f64)> = runs
             .iter()
+            .filter(|p| !p.swept())
             .map(|p| (p.tailwater_ratio(), 100.0 * p.shares[k]))
             .collect();
         let colour = *colour;
@@ -323,9 +349,125 @@ fn draw_panel(area: &Area, case: &str, runs: &[&SweepPoint]) -> DrawResult {
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], colour.stroke_width(2)));
         chart.draw_series(line.iter().map(|&c| Circle::new(c, 4, colour.filled())))?;
     }
+    let swept: Vec<f64> = runs.iter().filter(|p| p.swept()).map(|p| p.tailwater_ratio()).collect();
+    draw_swept(&mut chart, &swept)?;
     chart
         .configure_series_labels()
         .position(SeriesLabelPosition::MiddleRight)
+        .border_style(BLACK)
+        .background_style(WHITE.mix(0.85))
+        .draw()?;
+    Ok(())
+}
+
+/// The chart type of both figures.
+type Chart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// Crosses at half height for the runs whose jump was swept downstream, at
+/// `xs`, named once (beside the leftmost: their labels would overlap).
+fn draw_swept(chart: &mut Chart, xs: &[f64]) -> DrawResult {
+    for &x in xs {
+        chart.draw_series(std::iter::once(Cross::new((x, 50.0), 7, MARK_COLOUR.stroke_width(2))))?;
+    }
+    if let Some(x) = xs.iter().copied().reduce(f64::min) {
+        chart.draw_series(std::iter::once(Text::new(
+            "swept downstream",
+            (x, 44.0),
+            ("sans-serif", 12).into_font().color(&MARK_COLOUR),
+        )))?;
+    }
+    Ok(())
+}
+
+/// Title of the face-load figure.
+pub const LOAD_TITLE: &str = "B-jump frames against the face load the momentum balance needs";
+/// Its x axis.
+pub const LOAD_X_DESC: &str = "face load needed at the run's tailwater, k [-] (1 = B-jump limit)";
+/// Its y axis.
+pub const LOAD_Y_DESC: &str = "B-jump frames [%]";
+
+/// Draws every case's B-jump share against the face load needed, one line
+/// per case, with each test's load at Table 1's tailwater marked.
+pub fn load_svg(points: &[SweepPoint]) -> Result<String> {
+    render(LOAD_TITLE, (1000, 560), |area| draw_load(area, points))
+}
+
+fn draw_load(area: &Area, points: &[SweepPoint]) -> DrawResult {
+    let mut cases: Vec<&str> = points.iter().map(|p| p.case.as_str()).collect();
+    cases.dedup();
+    let table: Vec<(&str, f64)> = cases
+        .iter()
+        .filter_map(|c| {
+            let t = test_named(c)?;
+            Some((*c, face_load_needed(t.froude(), t.relative_drop(), t.tailwater_ratio())))
+        })
+        .collect();
+    let ks = points
+        .iter()
+        .map(SweepPoint::face_load_needed)
+        .chain(table.iter().map(|t| t.1));
+    let (lo, hi) = ks.fold((0.0f64, 1.0f64), |(lo, hi), k| (lo.min(k), hi.max(k)));
+    let pad = 0.04 * (hi - lo);
+    let mut chart = ChartBuilder::on(area)
+        .margin(16)
+        .x_label_area_size(48)
+        .y_label_area_size(64)
+        .build_cartesian_2d((lo - pad)..(hi + 3.0 * pad), 0.0..105.0)?;
+    chart
+        .configure_mesh()
+        .x_desc(LOAD_X_DESC)
+        .y_desc(LOAD_Y_DESC)
+        .x_label_formatter(&|v| short_number(*v))
+        .y_label_formatter(&|v| short_number(*v))
+        .draw()?;
+    for (n, case) in cases.iter().enumerate() {
+        let colour = COLOURS[n % COLOURS.len()];
+        let mut line: Vec<(f64, f64)> = points
+            .iter()
+            .filter(|p| p.case == *case && !p.swept())
+            .map(|p| (p.face_load_needed(), 100.0 * p.shares[2]))
+            .collect();
+        line.sort_by(|a, b| a.0.total_cmp(&b.0));
+        chart
+            .draw_series(LineSeries::new(line.clone(), colour.stroke_width(2)))?
+            .label(case.to_string())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], colour.stroke_width(2)));
+        chart.draw_series(line.iter().map(|&c| Circle::new(c, 4, colour.filled())))?;
+        if let Some(&(_, k)) = table.iter().find(|t| t.0 == *case) {
+            let observed = test_named(case).map_or("", |t| t.observed);
+            chart.draw_series(DashedLineSeries::new(
+                vec![(k, 0.0), (k, 105.0)],
+                5,
+                4,
+                colour.stroke_width(1),
+            ))?;
+            chart.draw_series(std::iter::once(Text::new(
+                format!("{case}, Table 1: {observed}"),
+                (k, 60.0 - 8.0 * n as f64),
+                ("sans-serif", 12).into_font().color(&colour),
+            )))?;
+        }
+    }
+    let swept: Vec<f64> = points
+        .iter()
+        .filter(|p| p.swept())
+        .map(SweepPoint::face_load_needed)
+        .collect();
+    draw_swept(&mut chart, &swept)?;
+    chart.draw_series(DashedLineSeries::new(
+        vec![(1.0, 0.0), (1.0, 105.0)],
+        5,
+        4,
+        MARK_COLOUR.stroke_width(1),
+    ))?;
+    chart.draw_series(std::iter::once(Text::new(
+        "B-jump limit, k = 1",
+        (1.0, 100.0),
+        ("sans-serif", 12).into_font().color(&MARK_COLOUR),
+    )))?;
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
         .border_style(BLACK)
         .background_style(WHITE.mix(0.85))
         .draw()?;
@@ -344,7 +486,7 @@ mod tests {
             dir.join("run.json"),
             format!(
                 r#"{{"case":"{case}","geometry":{{"walls":[],"channel":{{"bed_lower":0.0,"yt":{yt},
-                    "y1":0.0378,"v1":1.79,"step_height":0.032,"spacing":0.01}}}}}}"#
+                    "y1":0.0378,"v1":1.79,"step_height":0.032,"step_x":0.5,"spacing":0.01}}}}}}"#
             ),
         )
         .unwrap();
@@ -392,18 +534,36 @@ mod tests {
         run_fixture(&dir.path().join("T6-yt0.95"), "T6", 0.153, ["0", "1", "0"]);
         run_fixture(&dir.path().join("T6-yt0.90"), "T6", 0.1449, ["0", "0.6", "0.4"]);
         run_fixture(&dir.path().join("T7-yt0.90"), "T7", 0.151, ["0.1", "0.2", "0.7"]);
+        // A run whose jump left for the outflow (mean toe 1.9 m, the drop at 0.5 m).
+        run_fixture(&dir.path().join("T7-yt0.88"), "T7", 0.1477, ["0", "1", "0"]);
+        write_long(
+            &dir.path().join("T7-yt0.88/probes.parquet"),
+            &probes_rows(&[0.07], 3),
+            "t",
+            "value",
+            &[
+                ("run_label", "wave jump"),
+                (SHARE_KEYS[0], "0"),
+                (SHARE_KEYS[1], "1"),
+                (SHARE_KEYS[2], "0"),
+                ("mean_toe_x", "1.9"),
+            ],
+        );
         std::fs::create_dir_all(dir.path().join("unfinished")).unwrap();
         let points = read_sweep(&[dir.path().to_path_buf()]).unwrap();
         let names: Vec<(&str, f64)> = points.iter().map(|p| (p.case.as_str(), p.yt)).collect();
-        assert_eq!(names, [("T6", 0.1449), ("T6", 0.153), ("T7", 0.151)]);
+        assert_eq!(names, [("T6", 0.1449), ("T6", 0.153), ("T7", 0.1477), ("T7", 0.151)]);
+        let swept: Vec<bool> = points.iter().map(SweepPoint::swept).collect();
+        assert_eq!(swept, [false, false, true, false]);
         let csv = sweep_csv(&points);
         assert_eq!(csv.lines().next().unwrap(), CSV_HEADER);
         let row: Vec<&str> = csv.lines().nth(1).unwrap().split(',').collect();
         assert_eq!(row.len(), CSV_HEADER.split(',').count());
         assert_eq!(
-            (row[0], row[7], row[11], row[13], row[14]),
-            ("T6", "0.900", "0.400", "2", "0.610")
+            (row[0], row[7], row[11], row[13], row[14], row[15]),
+            ("T6", "0.900", "0.400", "2", "0.610", "false")
         );
+        assert!(csv.lines().nth(3).unwrap().ends_with(",1.900,true"));
 
         let svg = Svg::parse(sweep_svg(&points).unwrap());
         svg.assert_title(TITLE);
@@ -411,10 +571,28 @@ mod tests {
         svg.assert_text(Y_DESC);
         svg.assert_text("T6: F1 = 2.94, s/y1 = 0.85, 2 runs");
         svg.assert_text("Table 1: B-jump");
-        // A marker per run and share.
+        // A marker per run and share, but none for the swept run: a cross.
         for (_, colour) in SHARES {
             assert_eq!(svg.circles_coloured(colour), 3, "{colour:?}");
         }
+        assert_eq!(svg.texts().iter().filter(|t| *t == "swept downstream").count(), 1);
+
+        // The load figure: a line per case, a marker per run, each test's
+        // Table 1 load marked; T6 at 0.90 yt needs k = 0.38.
+        assert!(
+            (points[0].face_load_needed() - 0.38).abs() < 0.01,
+            "{}",
+            points[0].face_load_needed()
+        );
+        let svg = Svg::parse(load_svg(&points).unwrap());
+        svg.assert_title(LOAD_TITLE);
+        svg.assert_text(LOAD_X_DESC);
+        svg.assert_text(LOAD_Y_DESC);
+        svg.assert_text("T6, Table 1: B-jump");
+        svg.assert_text("T7, Table 1: B-jump");
+        assert_eq!(svg.circles_coloured(COLOURS[0]), 2);
+        assert_eq!(svg.circles_coloured(COLOURS[1]), 1);
+        assert_eq!(svg.texts().iter().filter(|t| *t == "swept downstream").count(), 1);
     }
 
     #[test]
