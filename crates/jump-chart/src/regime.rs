@@ -16,7 +16,7 @@ use plotters_backend::{BackendCoord, DrawingErrorKind};
 
 use crate::error::Result;
 use crate::paper::{JumpType, TESTS};
-use crate::svg::{render, short_number, DrawResult, COLOURS};
+use crate::svg::{draw_axes, draw_legend, render, DrawResult, COLOURS};
 
 /// Relative drop at which the chart's limit curves are drawn.
 pub const CHART_RELATIVE_DROP: f64 = 0.9;
@@ -132,13 +132,7 @@ fn draw(area: &crate::svg::Area, tests: &[ChartTest]) -> DrawResult {
         .x_label_area_size(48)
         .y_label_area_size(64)
         .build_cartesian_2d(2.5..4.5, 3.0..7.0)?;
-    chart
-        .configure_mesh()
-        .x_desc(X_DESC)
-        .y_desc(Y_DESC)
-        .x_label_formatter(&|v| short_number(*v))
-        .y_label_formatter(&|v| short_number(*v))
-        .draw()?;
+    draw_axes(&mut chart, X_DESC, Y_DESC)?;
 
     let s = CHART_RELATIVE_DROP;
     let (a_colour, b_colour) = (COLOURS[0], COLOURS[2]);
@@ -233,12 +227,7 @@ fn draw(area: &crate::svg::Area, tests: &[ChartTest]) -> DrawResult {
         EmptyElement::at((t.f1, t.tailwater_ratio))
             + Text::new(t.name.clone(), (10, -18), ("sans-serif", 14).into_font())
     }))?;
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .border_style(BLACK)
-        .background_style(WHITE.mix(0.85))
-        .draw()?;
+    draw_legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
     Ok(())
 }
 

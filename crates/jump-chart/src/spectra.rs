@@ -13,7 +13,9 @@ use plotters::prelude::*;
 use crate::analysis_tables::{Spectra, Spectrum, Stats};
 use crate::error::{Error, Result};
 use crate::stations::{select_stations, station_caption};
-use crate::svg::{render, short_number, titled, write_svg, Area, DrawResult, CAPTION_FONT, COLOURS};
+use crate::svg::{
+    draw_axes, draw_legend, render, short_number, titled, write_svg, Area, DrawResult, CAPTION_FONT, COLOURS,
+};
 
 /// Upper end of the frequency axis \[Hz\] (as in the paper).
 pub const F_MAX: f64 = 2.0;
@@ -73,13 +75,7 @@ fn draw_spectrum(area: &Area, y_desc: &str, panel: &SpectrumPanel) -> DrawResult
         .x_label_area_size(44)
         .y_label_area_size(72)
         .build_cartesian_2d(0.0..F_MAX, 0.0..top)?;
-    chart
-        .configure_mesh()
-        .x_desc("frequency f [Hz]")
-        .y_desc(y_desc)
-        .x_label_formatter(&|v| short_number(*v))
-        .y_label_formatter(&|v| short_number(*v))
-        .draw()?;
+    draw_axes(&mut chart, "frequency f [Hz]", y_desc)?;
     let colour = COLOURS[0];
     chart
         .draw_series(LineSeries::new(pts.iter().copied(), colour.stroke_width(2)))?
@@ -90,12 +86,7 @@ fn draw_spectrum(area: &Area, y_desc: &str, panel: &SpectrumPanel) -> DrawResult
             .draw_series(std::iter::once(Circle::new((f, a), 5, PEAK_COLOUR.filled())))?
             .label(format!("peak f = {} Hz, A1 = {}", short_number(f), short_number(a)))
             .legend(|(x, y)| Circle::new((x + 9, y), 5, PEAK_COLOUR.filled()));
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .border_style(BLACK)
-            .background_style(WHITE.mix(0.85))
-            .draw()?;
+        draw_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
     }
     Ok(())
 }
@@ -127,13 +118,11 @@ pub fn correlation_svg(title: &str, stats: &Stats) -> Result<String> {
             .x_label_area_size(44)
             .y_label_area_size(72)
             .build_cartesian_2d(0.0..x_max, -1.05..1.05)?;
-        chart
-            .configure_mesh()
-            .x_desc("distance from the time-averaged toe d [cm]")
-            .y_desc("Pearson correlation coefficient r [-]")
-            .x_label_formatter(&|v| short_number(*v))
-            .y_label_formatter(&|v| short_number(*v))
-            .draw()?;
+        draw_axes(
+            &mut chart,
+            "distance from the time-averaged toe d [cm]",
+            "Pearson correlation coefficient r [-]",
+        )?;
         for (k, (label, pts)) in series.iter().enumerate() {
             let colour = COLOURS[k % COLOURS.len()];
             chart
@@ -142,12 +131,7 @@ pub fn correlation_svg(title: &str, stats: &Stats) -> Result<String> {
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], colour.stroke_width(2)));
             chart.draw_series(pts.iter().map(|&p| Circle::new(p, 4, colour.filled())))?;
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
-            .border_style(BLACK)
-            .background_style(WHITE.mix(0.85))
-            .draw()?;
+        draw_legend(&mut chart, SeriesLabelPosition::LowerRight)?;
         Ok(())
     })
 }

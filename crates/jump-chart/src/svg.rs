@@ -3,6 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -85,6 +86,32 @@ pub fn titled(prefix: Option<&str>, base: &str) -> String {
     }
 }
 
+/// A chart on linear axes in an SVG figure.
+pub type Chart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// Draws the mesh of `chart` with its axis descriptions, numbers in [`short_number`] form.
+pub fn draw_axes(chart: &mut Chart, x_desc: &str, y_desc: &str) -> DrawResult {
+    chart
+        .configure_mesh()
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .x_label_formatter(&|v| short_number(*v))
+        .y_label_formatter(&|v| short_number(*v))
+        .draw()?;
+    Ok(())
+}
+
+/// Draws the legend of the series labelled so far at `position`, framed, on white.
+pub fn draw_legend<'a, 'b: 'a>(chart: &mut Chart<'a, 'b>, position: SeriesLabelPosition) -> DrawResult {
+    chart
+        .configure_series_labels()
+        .position(position)
+        .border_style(BLACK)
+        .background_style(WHITE.mix(0.85))
+        .draw()?;
+    Ok(())
+}
+
 /// One named line of a panel.
 pub struct Line<'a> {
     pub label: String,
@@ -112,13 +139,7 @@ pub fn line_panel(area: &Area, axes: &Axes, lines: &[Line]) -> DrawResult {
         .x_label_area_size(44)
         .y_label_area_size(72)
         .build_cartesian_2d(axes.x.clone(), axes.y.clone())?;
-    chart
-        .configure_mesh()
-        .x_desc(axes.x_desc)
-        .y_desc(axes.y_desc)
-        .y_label_formatter(&|v| short_number(*v))
-        .x_label_formatter(&|v| short_number(*v))
-        .draw()?;
+    draw_axes(&mut chart, axes.x_desc, axes.y_desc)?;
     let columns = chart.plotting_area().dim_in_pixel().0.max(1) as usize;
     for line in lines {
         let colour = line.colour;
@@ -131,12 +152,7 @@ pub fn line_panel(area: &Area, axes: &Axes, lines: &[Line]) -> DrawResult {
         }
     }
     if lines.len() > 1 {
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .border_style(BLACK)
-            .background_style(WHITE.mix(0.85))
-            .draw()?;
+        draw_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
     }
     Ok(())
 }

@@ -31,7 +31,6 @@
 
 use std::path::{Path, PathBuf};
 
-use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use crate::error::{Error, Result};
@@ -39,7 +38,7 @@ use crate::paper::{test_named, GRAVITY};
 use crate::probes::{read_probes_metadata, RUN_LABEL_KEY};
 use crate::regime::{a_jump_limit, b_jump_limit, face_load_needed};
 use crate::report::cases::read_run_json;
-use crate::svg::{render, short_number, Area, DrawResult, CAPTION_FONT, COLOURS};
+use crate::svg::{draw_axes, draw_legend, render, Area, Chart, DrawResult, CAPTION_FONT, COLOURS};
 
 /// One run of a sweep.
 #[derive(Debug, Clone, PartialEq)]
@@ -277,10 +276,20 @@ pub const SHARES: [(&str, RGBColor); 3] = [
 /// Colour of the marks.
 pub const MARK_COLOUR: RGBColor = RGBColor(90, 90, 90);
 
+/// The cases of `points`, each once, in the order they first appear.
+fn cases(points: &[SweepPoint]) -> Vec<&str> {
+    let mut cases: Vec<&str> = Vec::new();
+    for p in points {
+        if !cases.contains(&p.case.as_str()) {
+            cases.push(&p.case);
+        }
+    }
+    cases
+}
+
 /// Draws the sweep: one panel per case (in the points' order).
 pub fn sweep_svg(points: &[SweepPoint]) -> Result<String> {
-    let mut cases: Vec<&str> = points.iter().map(|p| p.case.as_str()).collect();
-    cases.dedup();
+    let cases = cases(points);
     let height = 120 + 330 * cases.len().max(1) as u32;
     render(TITLE, (1000, height), |area| {
         for (panel, case) in area.split_evenly((cases.len().max(1), 1)).iter().zip(&cases) {
@@ -313,28 +322,16 @@ fn draw_panel(area: &Area, case: &str, runs: &[&SweepPoint]) -> DrawResult {
         .x_label_area_size(44)
         .y_label_area_size(64)
         .build_cartesian_2d((lo - pad)..(hi + right), 0.0..105.0)?;
-    chart
-        .configure_mesh()
-        .x_desc(X_DESC)
-        .y_desc(Y_DESC)
-        .x_label_formatter(&|v| short_number(*v))
-        .y_label_formatter(&|v| short_number(*v))
-        .draw()?;
+    draw_axes(&mut chart, X_DESC, Y_DESC)?;
     for (k, m) in marks.iter().enumerate() {
-        let x = m.tailwater_ratio;
-        chart.draw_series(DashedLineSeries::new(
-            vec![(x, 0.0), (x, 105.0)],
-            5,
-            4,
-            MARK_COLOUR.stroke_width(1),
-        ))?;
         // Labels stagger down the panel so that close marks stay legible.
-        let y = 100.0 - 9.0 * k as f64;
-        chart.draw_series(std::iter::once(Text::new(
-            m.label.clone(),
-            (x, y),
-            ("sans-serif", 12).into_font().color(&MARK_COLOUR),
-        )))?;
+        draw_vertical(
+            &mut chart,
+            m.tailwater_ratio,
+            &m.label,
+            100.0 - 9.0 * k as f64,
+            MARK_COLOUR,
+        )?;
     }
     for (k, (name, colour)) in SHARES.iter().enumerate() {
         let line: Vec<(f64, f64)> = runs
@@ -351,17 +348,26 @@ fn draw_panel(area: &Area, case: &str, runs: &[&SweepPoint]) -> DrawResult {
     }
     let swept: Vec<f64> = runs.iter().filter(|p| p.swept()).map(|p| p.tailwater_ratio()).collect();
     draw_swept(&mut chart, &swept)?;
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::MiddleRight)
-        .border_style(BLACK)
-        .background_style(WHITE.mix(0.85))
-        .draw()?;
+    draw_legend(&mut chart, SeriesLabelPosition::MiddleRight)?;
     Ok(())
 }
 
-/// The chart type of both figures.
-type Chart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+/// A dashed vertical line at `x` over the panel's height (0-105 %),
+/// labelled `label` at height `y` [%].
+fn draw_vertical(chart: &mut Chart, x: f64, label: &str, y: f64, colour: RGBColor) -> DrawResult {
+    chart.draw_series(DashedLineSeries::new(
+        vec![(x, 0.0), (x, 105.0)],
+        5,
+        4,
+        colour.stroke_width(1),
+    ))?;
+    chart.draw_series(std::iter::once(Text::new(
+        label.to_string(),
+        (x, y),
+        ("sans-serif", 12).into_font().color(&colour),
+    )))?;
+    Ok(())
+}
 
 /// Crosses at half height for the runs whose jump was swept downstream, at
 /// `xs`, named once (beside the leftmost: their labels would overlap).
@@ -393,19 +399,20 @@ pub fn load_svg(points: &[SweepPoint]) -> Result<String> {
 }
 
 fn draw_load(area: &Area, points: &[SweepPoint]) -> DrawResult {
-    let mut cases: Vec<&str> = points.iter().map(|p| p.case.as_str()).collect();
-    cases.dedup();
-    let table: Vec<(&str, f64)> = cases
-        .iter()
-        .filter_map(|c| {
-            let t = test_named(c)?;
-            Some((*c, face_load_needed(t.froude(), t.relative_drop(), t.tailwater_ratio())))
+    let cases = cases(points);
+    // Each Table 1 test's observed type and the load its balance needs there.
+    let table = |case: &str| {
+        test_named(case).map(|t| {
+            (
+                t.observed,
+                face_load_needed(t.froude(), t.relative_drop(), t.tailwater_ratio()),
+            )
         })
-        .collect();
+    };
     let ks = points
         .iter()
         .map(SweepPoint::face_load_needed)
-        .chain(table.iter().map(|t| t.1));
+        .chain(cases.iter().filter_map(|c| table(c)).map(|t| t.1));
     let (lo, hi) = ks.fold((0.0f64, 1.0f64), |(lo, hi), k| (lo.min(k), hi.max(k)));
     let pad = 0.04 * (hi - lo);
     let mut chart = ChartBuilder::on(area)
@@ -413,13 +420,7 @@ fn draw_load(area: &Area, points: &[SweepPoint]) -> DrawResult {
         .x_label_area_size(48)
         .y_label_area_size(64)
         .build_cartesian_2d((lo - pad)..(hi + 3.0 * pad), 0.0..105.0)?;
-    chart
-        .configure_mesh()
-        .x_desc(LOAD_X_DESC)
-        .y_desc(LOAD_Y_DESC)
-        .x_label_formatter(&|v| short_number(*v))
-        .y_label_formatter(&|v| short_number(*v))
-        .draw()?;
+    draw_axes(&mut chart, LOAD_X_DESC, LOAD_Y_DESC)?;
     for (n, case) in cases.iter().enumerate() {
         let colour = COLOURS[n % COLOURS.len()];
         let mut line: Vec<(f64, f64)> = points
@@ -433,19 +434,9 @@ fn draw_load(area: &Area, points: &[SweepPoint]) -> DrawResult {
             .label(case.to_string())
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], colour.stroke_width(2)));
         chart.draw_series(line.iter().map(|&c| Circle::new(c, 4, colour.filled())))?;
-        if let Some(&(_, k)) = table.iter().find(|t| t.0 == *case) {
-            let observed = test_named(case).map_or("", |t| t.observed);
-            chart.draw_series(DashedLineSeries::new(
-                vec![(k, 0.0), (k, 105.0)],
-                5,
-                4,
-                colour.stroke_width(1),
-            ))?;
-            chart.draw_series(std::iter::once(Text::new(
-                format!("{case}, Table 1: {observed}"),
-                (k, 60.0 - 8.0 * n as f64),
-                ("sans-serif", 12).into_font().color(&colour),
-            )))?;
+        if let Some((observed, k)) = table(case) {
+            let label = format!("{case}, Table 1: {observed}");
+            draw_vertical(&mut chart, k, &label, 60.0 - 8.0 * n as f64, colour)?;
         }
     }
     let swept: Vec<f64> = points
@@ -454,23 +445,8 @@ fn draw_load(area: &Area, points: &[SweepPoint]) -> DrawResult {
         .map(SweepPoint::face_load_needed)
         .collect();
     draw_swept(&mut chart, &swept)?;
-    chart.draw_series(DashedLineSeries::new(
-        vec![(1.0, 0.0), (1.0, 105.0)],
-        5,
-        4,
-        MARK_COLOUR.stroke_width(1),
-    ))?;
-    chart.draw_series(std::iter::once(Text::new(
-        "B-jump limit, k = 1",
-        (1.0, 100.0),
-        ("sans-serif", 12).into_font().color(&MARK_COLOUR),
-    )))?;
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .border_style(BLACK)
-        .background_style(WHITE.mix(0.85))
-        .draw()?;
+    draw_vertical(&mut chart, 1.0, "B-jump limit, k = 1", 100.0, MARK_COLOUR)?;
+    draw_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
     Ok(())
 }
 
@@ -479,8 +455,13 @@ mod tests {
     use super::*;
     use crate::test_support::{probes_rows, write_long, Svg};
 
-    /// A run folder of case `case` at tailwater `yt` with the given shares.
+    /// A run folder of case `case` at tailwater `yt` with the given shares
+    /// (mean toe 0.61 m, 0.11 m past the drop).
     fn run_fixture(dir: &Path, case: &str, yt: f64, shares: [&str; 3]) {
+        run_fixture_with_toe(dir, case, yt, shares, "0.61");
+    }
+
+    fn run_fixture_with_toe(dir: &Path, case: &str, yt: f64, shares: [&str; 3], mean_toe: &str) {
         std::fs::create_dir_all(dir).unwrap();
         std::fs::write(
             dir.join("run.json"),
@@ -501,7 +482,7 @@ mod tests {
                 (SHARE_KEYS[1], shares[1]),
                 (SHARE_KEYS[2], shares[2]),
                 ("alternations", "2"),
-                ("mean_toe_x", "0.61"),
+                ("mean_toe_x", mean_toe),
             ],
         );
     }
@@ -535,20 +516,7 @@ mod tests {
         run_fixture(&dir.path().join("T6-yt0.90"), "T6", 0.1449, ["0", "0.6", "0.4"]);
         run_fixture(&dir.path().join("T7-yt0.90"), "T7", 0.151, ["0.1", "0.2", "0.7"]);
         // A run whose jump left for the outflow (mean toe 1.9 m, the drop at 0.5 m).
-        run_fixture(&dir.path().join("T7-yt0.88"), "T7", 0.1477, ["0", "1", "0"]);
-        write_long(
-            &dir.path().join("T7-yt0.88/probes.parquet"),
-            &probes_rows(&[0.07], 3),
-            "t",
-            "value",
-            &[
-                ("run_label", "wave jump"),
-                (SHARE_KEYS[0], "0"),
-                (SHARE_KEYS[1], "1"),
-                (SHARE_KEYS[2], "0"),
-                ("mean_toe_x", "1.9"),
-            ],
-        );
+        run_fixture_with_toe(&dir.path().join("T7-yt0.88"), "T7", 0.1477, ["0", "1", "0"], "1.9");
         std::fs::create_dir_all(dir.path().join("unfinished")).unwrap();
         let points = read_sweep(&[dir.path().to_path_buf()]).unwrap();
         let names: Vec<(&str, f64)> = points.iter().map(|p| (p.case.as_str(), p.yt)).collect();
